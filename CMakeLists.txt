@@ -41,6 +41,8 @@ endfunction()
 pebsim_module(core fmt::fmt OpenMP::OpenMP_CXX)
 pebsim_module(geometry pebsim_core)
 pebsim_module(dem pebsim_geometry)
+# The vector pair kernel repeats the scalar loop's arithmetic exactly: no fused multiply-adds.
+set_source_files_properties(src/dem/pair_kernel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 pebsim_module(fluid pebsim_geometry Eigen3::Eigen)
 pebsim_module(coupling pebsim_dem pebsim_fluid)
 pebsim_module(io pebsim_coupling tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)

@@ -26,7 +26,7 @@ const dem::ParticleSet& settled_bed() {
   return bed;
 }
 
-dem::DemSystem make_system(int stack) {
+dem::DemSystem make_system(int stack, dem::PairKernel kernel = dem::PairKernel::automatic) {
   const dem::ParticleSet& one = settled_bed();
   double top = 0.0;
   for (std::size_t i = 0; i < one.size(); ++i)
@@ -42,6 +42,7 @@ dem::DemSystem make_system(int stack) {
   s.pebble_contact.friction = s.wall_contact.friction = 0.2;
   s.time_step = 1e-5;
   s.skin = 0.006;
+  s.pair_kernel = kernel;
   dem::ParticleSet p;
   for (int k = 0; k < stack; ++k)
     for (std::size_t i = 0; i < one.size(); ++i)
@@ -54,7 +55,8 @@ void DenseBed(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const int stack = static_cast<int>(state.range(1));
   omp_set_num_threads(threads);
-  dem::DemSystem sys = make_system(stack);
+  const auto kernel = state.range(2) ? dem::PairKernel::scalar : dem::PairKernel::automatic;
+  dem::DemSystem sys = make_system(stack, kernel);
   sys.run(500);  // warm up: lists built, stacked copies in contact
   const std::int64_t steps_per_iteration = 200;
   for (auto _ : state) sys.run(steps_per_iteration);
@@ -62,6 +64,12 @@ void DenseBed(benchmark::State& state) {
       static_cast<double>(state.iterations()) * steps_per_iteration * sys.particles().size();
   state.counters["particle_steps_per_second"] =
       benchmark::Counter(particle_steps, benchmark::Counter::kIsRate);
+  const dem::ContactStats stats = sys.contact_stats();
+  state.counters["contacts_per_pebble"] =
+      static_cast<double>(stats.pair_contacts) / sys.particles().size();
+  state.counters["wall_contacts_per_pebble"] =
+      static_cast<double>(stats.wall_contacts) / sys.particles().size();
+  state.counters["vector_kernel"] = sys.uses_vector_kernel() ? 1 : 0;
   state.counters["pebbles"] = static_cast<double>(sys.particles().size());
   state.counters["bytes_per_pebble"] = sys.memory_bytes_per_pebble();
   state.counters["pairs_per_pebble"] =
@@ -71,13 +79,15 @@ void DenseBed(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(DenseBed)
-    ->ArgNames({"threads", "stack"})
-    ->Args({1, 1})
-    ->Args({2, 1})
-    ->Args({1, 2})
-    ->Args({1, 4})
-    ->Args({1, 8})
-    ->Args({2, 8})
+    ->ArgNames({"threads", "stack", "scalar"})
+    ->Args({1, 1, 0})
+    ->Args({2, 1, 0})
+    ->Args({1, 1, 1})
+    ->Args({2, 1, 1})
+    ->Args({1, 2, 0})
+    ->Args({1, 4, 0})
+    ->Args({1, 8, 0})
+    ->Args({2, 8, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->MinTime(3.0);

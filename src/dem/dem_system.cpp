@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/binary_io.hpp"
 #include "core/error.hpp"
@@ -96,8 +97,15 @@ void DemSystem::configure() {
   }
 }
 
-void DemSystem::update_neighbors() {
-  if (!rebuild_every_step_ && !list_.needs_rebuild(particles_.position)) return;
+bool DemSystem::all_alike() const {
+  const auto& P = particles_;
+  for (std::size_t i = 1; i < P.size(); ++i)
+    if (P.radius[i] != P.radius[0] || P.mass[i] != P.mass[0]) return false;
+  return P.size() > 0;
+}
+
+bool DemSystem::update_neighbors() {
+  if (!rebuild_every_step_ && !list_.needs_rebuild(particles_.position)) return false;
   // Every rebuild: all pebbles finite and inside (a leak or a blow-up is an error, not a result).
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     const Vec3& p = particles_.position[i];
@@ -133,6 +141,7 @@ void DemSystem::update_neighbors() {
     list_.build(particles_.position, particles_.radius);
   }
   find_wall_candidates();
+  return true;
 }
 
 void DemSystem::find_wall_candidates() {
@@ -149,8 +158,60 @@ void DemSystem::find_wall_candidates() {
   }
 }
 
+bool DemSystem::uses_vector_kernel() const {
+  return settings_.pair_kernel == PairKernel::automatic && vector_pair_kernel_available();
+}
+
+void DemSystem::wall_contacts(std::size_t i, Vec3& fi, Vec3& ti, Vec3& wall_sum) {
+  // Same law as the pairs, with R* = R_i, m* = m_i.
+  int* slot_feature = wall_feature_.data() + i * max_wall_contacts;
+  Vec3* slot_hist = wall_history_.data() + i * max_wall_contacts;
+  bool touched[max_wall_contacts] = {false, false, false, false};
+  const Vec3 xi = particles_.position[i], vi = particles_.velocity[i];
+  const Vec3 wi = particles_.angular_velocity[i];
+  const double ri = particles_.radius[i], mi = particles_.mass[i];
+  const double dt = settings_.time_step;
+  const ContactLaw& wl = wall_law_;
+  cavity_.for_each_contact(xi, ri, [&](const geometry::WallContact& c) {
+    int s = -1;
+    for (int q = 0; q < max_wall_contacts; ++q)
+      if (slot_feature[q] == c.feature) s = q;
+    if (s < 0)
+      for (int q = 0; q < max_wall_contacts && s < 0; ++q)
+        if (slot_feature[q] < 0) s = q, slot_feature[q] = c.feature, slot_hist[q] = Vec3{};
+    Vec3 scratch{};
+    Vec3& h = s >= 0 ? slot_hist[s] : scratch;
+    if (s >= 0) touched[s] = true;
+    const Vec3& nrm = c.normal;
+    const double ai = ri - c.overlap;
+    const Vec3 vrel = vi - cross(wi * ai, nrm);
+    const double vn = dot(vrel, nrm);
+    const Vec3 vt = vrel - nrm * vn;
+    keep_in_tangent_plane(h, nrm);
+    Vec3 ft;
+    const double fn = wl.evaluate(ri, mi, c.overlap, vn, vt, dt, h, ft);
+    fi += nrm * fn + ft;
+    wall_sum += nrm * fn + ft;
+    ti -= cross(nrm, ft) * ai;
+  });
+  for (int q = 0; q < max_wall_contacts; ++q)
+    if (!touched[q]) slot_feature[q] = -1;
+}
+
+namespace {
+// The contiguous block of [0, n) that thread `tid` of `threads` owns: the partition of OpenMP's
+// schedule(static) in libgomp, so the kick loops keep the same pebbles on the same thread.
+std::pair<std::size_t, std::size_t> static_block(std::size_t n, int threads, int tid) {
+  const std::size_t t = static_cast<std::size_t>(threads), id = static_cast<std::size_t>(tid);
+  std::size_t q = n / t, r = n % t;
+  if (id < r) ++q, r = 0;
+  const std::size_t begin = q * id + r;
+  return {begin, begin + q};
+}
+}  // namespace
+
 void DemSystem::compute_forces() {
-  update_neighbors();
+  if (update_neighbors() || !forces_valid_) alike_ = all_alike();
   const std::size_t n = particles_.size();
   const int threads = n >= parallel_threshold ? omp_get_max_threads() : 1;
   // Thread 0 accumulates straight into the pebbles' force and torque, the others into buffers
@@ -160,6 +221,9 @@ void DemSystem::compute_forces() {
     torque_buffer_.assign(n * (threads - 1), Vec3{});
   }
   wall_force_buffer_.assign(threads, Vec3{});
+  const bool vector_kernel = uses_vector_kernel();
+  if (vector_kernel && pair_blocks_.size() != static_cast<std::size_t>(threads))
+    pair_blocks_.resize(threads);
   const double dt = settings_.time_step;
   const Vec3* x = particles_.position.data();
   const Vec3* v = particles_.velocity.data();
@@ -170,7 +234,16 @@ void DemSystem::compute_forces() {
   const std::uint32_t* nbr = list_.partners().data();
   Vec3* hist = list_.history().data();
   const ContactLaw pl = pebble_law_;
-  const ContactLaw wl = wall_law_;
+  PairInput input{x, v, w, rad, mass, list_.owners().data(), nbr, hist, &pl, dt};
+  if (alike_) {
+    // The pair formulas below with ri = rj and mi = mj, so the numbers are the same.
+    const double r = rad[0], m = mass[0], rsum = r + r, msum = m + m;
+    const double inv = 1.0 / (rsum * msum);
+    input.uniform = true;
+    input.uniform_radius = r;
+    input.uniform_effective_radius = r * r * msum * inv;
+    input.uniform_effective_mass = m * m * rsum * inv;
+  }
   bool too_many_partners = false;
 
 #pragma omp parallel num_threads(threads) reduction(|| : too_many_partners)
@@ -179,99 +252,105 @@ void DemSystem::compute_forces() {
     Vec3* f = tid == 0 ? particles_.force.data() : force_buffer_.data() + (tid - 1) * n;
     Vec3* t = tid == 0 ? particles_.torque.data() : torque_buffer_.data() + (tid - 1) * n;
     Vec3 wall_sum{};
-    // Every loop of a step uses the same static schedule (contiguous blocks), so each thread keeps
-    // the same pebbles (and their cache lines) from kick to forces to kick.
+    // Every loop of a step uses the same static partition (contiguous blocks), so each thread
+    // keeps the same pebbles (and their cache lines) from kick to forces to kick.
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
       particles_.force[i] = settings_.gravity * mass[i] + particles_.external_force[i];
       particles_.torque[i] = Vec3{};
     }
-#pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 xi = x[i], vi = v[i], wi = w[i];
-      const double ri = rad[i], mi = mass[i];
-      Vec3 fi{}, ti{};
-      // Pass 1, branch-free: which list partners touch i (about two in three in a dense bed).
-      std::uint32_t touching[max_partners];
-      std::uint32_t count = 0;
-      const std::uint32_t begin = off[i], end = off[i + 1];
-      for (std::uint32_t k = begin; k < end && count < max_partners; ++k) {
-        const std::uint32_t j = nbr[k];
-        const double rsum = ri + rad[j];
-        touching[count] = k;
-        count += norm2(xi - x[j]) < rsum * rsum ? 1u : 0u;
-      }
-      if (end - begin > max_partners) too_many_partners = true;  // reported after the loop
-      // Pass 2: the contact law on the touching pairs only; others lose their history.
-      std::uint32_t next_touching = 0;
-      for (std::uint32_t k = begin; k < end; ++k) {
-        if (next_touching >= count || touching[next_touching] != k) {
-          hist[k] = Vec3{};
+    const auto [first, last] = static_block(n, threads, tid);
+    if (vector_kernel) {
+      // Blocks of whole pebbles with at most PairBlock::capacity pairs: the vector pass evaluates
+      // the block's pairs, then the results are added in list order, as in the scalar loop.
+      PairBlock& block = pair_blocks_[tid];
+      for (std::size_t i0 = first; i0 < last;) {
+        std::size_t i1 = i0;
+        while (i1 < last && off[i1 + 1] - off[i0] <= PairBlock::capacity) ++i1;
+        if (i1 == i0) {  // one pebble with more partners than a block holds: a blown-up bed
+          too_many_partners = true;
+          ++i0;
           continue;
         }
-        ++next_touching;
-        const std::uint32_t j = nbr[k];
-        const Vec3 d = xi - x[j];
-        const double dist2 = norm2(d);
-        const double rsum = ri + rad[j];
-        const double dist = std::sqrt(dist2);
-        const Vec3 nrm = d * (1.0 / dist);  // from j to i
-        const double overlap = rsum - dist;
-        const double ai = ri - 0.5 * overlap, aj = rad[j] - 0.5 * overlap;
-        const Vec3 vrel = vi - v[j] - cross(wi * ai + w[j] * aj, nrm);
-        const double vn = dot(vrel, nrm);
-        const Vec3 vt = vrel - nrm * vn;
-        Vec3& h = hist[k];
-        keep_in_tangent_plane(h, nrm);
-        // R* = ri rj / (ri + rj), m* = mi mj / (mi + mj), with one division.
-        const double msum = mi + mass[j];
-        const double inv = 1.0 / (rsum * msum);
-        const double reff = ri * rad[j] * msum * inv;
-        const double meff = mi * mass[j] * rsum * inv;
-        Vec3 ft;
-        const double fn = pl.evaluate(reff, meff, overlap, vn, vt, dt, h, ft);
-        const Vec3 fpair = nrm * fn + ft;
-        const Vec3 tq = cross(nrm, ft);  // torque on i is -ai n x F_t, on j -aj n x F_t
-        fi += fpair;
-        ti -= tq * ai;
-        f[j] -= fpair;
-        t[j] -= tq * aj;
+        evaluate_pair_block(input, off[i0], off[i1], block);
+        for (std::size_t i = i0; i < i1; ++i) {
+          Vec3 fi{}, ti{};
+          if (off[i + 1] - off[i] > max_partners) too_many_partners = true;
+          for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+            const std::size_t c = k - off[i0];
+            const std::uint32_t j = nbr[k];
+            const Vec3 fpair{block.fx[c], block.fy[c], block.fz[c]};
+            fi += fpair;
+            ti -= Vec3{block.tix[c], block.tiy[c], block.tiz[c]};
+            f[j] -= fpair;
+            t[j] -= Vec3{block.tjx[c], block.tjy[c], block.tjz[c]};
+          }
+          if (near_wall_[i]) wall_contacts(i, fi, ti, wall_sum);
+          f[i] += fi;
+          t[i] += ti;
+        }
+        i0 = i1;
       }
-      // Walls: same law, R* = R_i, m* = m_i.
-      int* slot_feature = wall_feature_.data() + i * max_wall_contacts;
-      Vec3* slot_hist = wall_history_.data() + i * max_wall_contacts;
-      bool touched[max_wall_contacts] = {false, false, false, false};
-      if (near_wall_[i])
-        cavity_.for_each_contact(xi, ri, [&](const geometry::WallContact& c) {
-          int s = -1;
-          for (int q = 0; q < max_wall_contacts; ++q)
-            if (slot_feature[q] == c.feature) s = q;
-          if (s < 0)
-            for (int q = 0; q < max_wall_contacts && s < 0; ++q)
-              if (slot_feature[q] < 0) s = q, slot_feature[q] = c.feature, slot_hist[q] = Vec3{};
-          Vec3 scratch{};
-          Vec3& h = s >= 0 ? slot_hist[s] : scratch;
-          if (s >= 0) touched[s] = true;
-          const Vec3& nrm = c.normal;
-          const double ai = ri - c.overlap;
-          const Vec3 vrel = vi - cross(wi * ai, nrm);
+    } else {
+      for (std::size_t i = first; i < last; ++i) {
+        const Vec3 xi = x[i], vi = v[i], wi = w[i];
+        const double ri = rad[i], mi = mass[i];
+        Vec3 fi{}, ti{};
+        // Pass 1, branch-free: which list partners touch i (about two in three in a dense bed).
+        std::uint32_t touching[max_partners];
+        std::uint32_t count = 0;
+        const std::uint32_t begin = off[i], end = off[i + 1];
+        for (std::uint32_t k = begin; k < end && count < max_partners; ++k) {
+          const std::uint32_t j = nbr[k];
+          const double rsum = ri + rad[j];
+          touching[count] = k;
+          count += norm2(xi - x[j]) < rsum * rsum ? 1u : 0u;
+        }
+        if (end - begin > max_partners) too_many_partners = true;  // reported after the loop
+        // Pass 2: the contact law on the touching pairs only; others lose their history.
+        std::uint32_t next_touching = 0;
+        for (std::uint32_t k = begin; k < end; ++k) {
+          if (next_touching >= count || touching[next_touching] != k) {
+            hist[k] = Vec3{};
+            continue;
+          }
+          ++next_touching;
+          const std::uint32_t j = nbr[k];
+          const Vec3 d = xi - x[j];
+          const double dist2 = norm2(d);
+          const double rsum = ri + rad[j];
+          const double dist = std::sqrt(dist2);
+          const Vec3 nrm = d * (1.0 / dist);  // from j to i
+          const double overlap = rsum - dist;
+          const double ai = ri - 0.5 * overlap, aj = rad[j] - 0.5 * overlap;
+          const Vec3 vrel = vi - v[j] - cross(wi * ai + w[j] * aj, nrm);
           const double vn = dot(vrel, nrm);
           const Vec3 vt = vrel - nrm * vn;
+          Vec3& h = hist[k];
           keep_in_tangent_plane(h, nrm);
+          // R* = ri rj / (ri + rj), m* = mi mj / (mi + mj), with one division.
+          const double msum = mi + mass[j];
+          const double inv = 1.0 / (rsum * msum);
+          const double reff = ri * rad[j] * msum * inv;
+          const double meff = mi * mass[j] * rsum * inv;
           Vec3 ft;
-          const double fn = wl.evaluate(ri, mi, c.overlap, vn, vt, dt, h, ft);
-          fi += nrm * fn + ft;
-          wall_sum += nrm * fn + ft;
-          ti -= cross(nrm, ft) * ai;
-        });
-      for (int q = 0; q < max_wall_contacts; ++q)
-        if (!touched[q]) slot_feature[q] = -1;
-      f[i] += fi;
-      t[i] += ti;
+          const double fn = pl.evaluate(reff, meff, overlap, vn, vt, dt, h, ft);
+          const Vec3 fpair = nrm * fn + ft;
+          const Vec3 tq = cross(nrm, ft);  // torque on i is -ai n x F_t, on j -aj n x F_t
+          fi += fpair;
+          ti -= tq * ai;
+          f[j] -= fpair;
+          t[j] -= tq * aj;
+        }
+        if (near_wall_[i]) wall_contacts(i, fi, ti, wall_sum);
+        f[i] += fi;
+        t[i] += ti;
+      }
     }
     wall_force_buffer_[tid] = wall_sum;
     // Add the other threads' buffers in thread order (deterministic for a fixed thread count).
     if (threads > 1) {
+#pragma omp barrier
 #pragma omp for schedule(static)
       for (std::size_t i = 0; i < n; ++i)
         for (int q = 0; q < threads - 1; ++q) {

@@ -11,10 +11,16 @@
 
 #include "dem/contact_law.hpp"
 #include "dem/neighbor_list.hpp"
+#include "dem/pair_kernel.hpp"
 #include "dem/particle_set.hpp"
 #include "geometry/cavity.hpp"
 
 namespace pebsim::dem {
+
+/// How the pebble-pebble pair loop is evaluated: `automatic` uses the AVX-512 kernel
+/// (dem/pair_kernel.hpp) where the CPU has it and the scalar loop elsewhere; `scalar` always uses
+/// the scalar loop. Both give the same numbers.
+enum class PairKernel { automatic, scalar };
 
 struct DemSettings {
   Material pebble_material;
@@ -25,6 +31,7 @@ struct DemSettings {
   double time_step = 0.0;         ///< [s]; 0: default_time_step_fraction * Rayleigh step
   double skin = 0.0;              ///< neighbour skin [m]; 0: 0.1 * smallest diameter
   int sort_interval = 20;         ///< spatial re-sort every this many list builds (0: never)
+  PairKernel pair_kernel = PairKernel::automatic;
 };
 
 /// Largest stable fraction of the Rayleigh time step a case may request (SPEC section 3).
@@ -77,6 +84,8 @@ class DemSystem {
   const ContactLaw& wall_law() const { return wall_law_; }
   double time_step() const { return settings_.time_step; }
   double rayleigh_step() const { return rayleigh_step_; }
+  /// True when the pair loop runs the vector kernel.
+  bool uses_vector_kernel() const;
   double time() const { return time_; }
   std::int64_t steps() const { return steps_; }
   const NeighborList& neighbors() const { return list_; }
@@ -102,7 +111,12 @@ class DemSystem {
   static constexpr std::uint32_t max_partners = 128;  // list partners of one pebble (dense: ~4-8)
 
   void compute_forces();
-  void update_neighbors();
+  /// Pebble-wall contacts of pebble i, added to fi, ti and the thread's wall sum.
+  void wall_contacts(std::size_t i, Vec3& fi, Vec3& ti, Vec3& wall_sum);
+  /// Rebuilds the list when needed; true when it did.
+  bool update_neighbors();
+  /// True when all pebbles have the same radius and mass.
+  bool all_alike() const;
   void find_wall_candidates();
   /// Derives the time step, skin and Rayleigh step; fails on unstable dt or pebbles outside.
   void configure();
@@ -118,10 +132,12 @@ class DemSystem {
   std::vector<std::uint8_t> near_wall_;  // within radius + skin of a wall at the last list build
   std::vector<Vec3> force_buffer_, torque_buffer_;  // per thread
   std::vector<Vec3> wall_force_buffer_;             // per thread
+  std::vector<PairBlock> pair_blocks_;              // per thread, for the vector kernel
   Vec3 wall_force_;
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   bool forces_valid_ = false;
+  bool alike_ = false;  // all_alike(), refreshed at every list build and invalidate()
   bool rebuild_every_step_ = false;
 };
 

@@ -107,8 +107,16 @@ void NeighborList::fill(const std::vector<Vec3>& position, const std::vector<dou
     visit(i, [&](std::uint32_t j) { partners_[at++] = j; });
     std::sort(partners_.begin() + offsets_[i], partners_.begin() + offsets_[i + 1]);
   }
+  set_owners();
   reference_ = position;
   ++builds_;
+}
+
+void NeighborList::set_owners() {
+  owners_.resize(partners_.size());
+  for (std::size_t i = 0; i + 1 < offsets_.size(); ++i)
+    std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1],
+              static_cast<std::uint32_t>(i));
 }
 
 void NeighborList::build(const std::vector<Vec3>& position, const std::vector<double>& radius) {
@@ -186,11 +194,14 @@ void NeighborList::read_state(std::istream& is) {
   binary::read(is, partners_);
   binary::read(is, history_);
   binary::read(is, reference_);
+  if (!offsets_.empty() && offsets_.back() != partners_.size())
+    fail("checkpoint is corrupt (neighbour list offsets and partners differ)");
+  set_owners();
 }
 
 std::size_t NeighborList::memory_bytes() const {
   return (cell_start_.capacity() + cell_items_.capacity() + offsets_.capacity() +
-          partners_.capacity()) *
+          partners_.capacity() + owners_.capacity()) *
              sizeof(std::uint32_t) +
          (history_.capacity() + reference_.capacity()) * sizeof(Vec3);
 }

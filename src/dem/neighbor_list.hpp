@@ -40,6 +40,8 @@ class NeighborList {
   /// Partners of i are partners()[offsets()[i] .. offsets()[i+1]).
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
   const std::vector<std::uint32_t>& partners() const { return partners_; }
+  /// The pebble i each pair is listed under, aligned with partners().
+  const std::vector<std::uint32_t>& owners() const { return owners_; }
   /// Tangential displacement history per pair, aligned with partners().
   std::vector<Vec3>& history() { return history_; }
   const std::vector<Vec3>& history() const { return history_; }
@@ -56,6 +58,7 @@ class NeighborList {
  private:
   void bin(const std::vector<Vec3>& position, double cell_size);
   void fill(const std::vector<Vec3>& position, const std::vector<double>& radius);
+  void set_owners();
   int cell_of(const Vec3& p) const;
 
   double skin_;
@@ -65,7 +68,7 @@ class NeighborList {
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<std::uint32_t> cell_start_, cell_items_;
   // list
-  std::vector<std::uint32_t> offsets_, partners_;
+  std::vector<std::uint32_t> offsets_, partners_, owners_;
   std::vector<Vec3> history_;
   std::vector<Vec3> reference_;
   std::int64_t builds_ = 0;

@@ -1,0 +1,257 @@
+#include "dem/pair_kernel.hpp"
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#define PEBSIM_HAVE_AVX512_KERNEL 1
+// GCC 12 warns on its own intrinsics' _mm512_undefined_pd() (GCC bug 105593, fixed in 13).
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
+
+namespace pebsim::dem {
+
+#ifndef PEBSIM_HAVE_AVX512_KERNEL
+
+bool vector_pair_kernel_available() {
+  return false;
+}
+void evaluate_pair_block(const PairInput&, std::uint32_t, std::uint32_t, PairBlock&) {}
+
+#else
+
+bool vector_pair_kernel_available() {
+  // libgcc checks the CPU flags and that the operating system saves the AVX-512 state.
+  static const bool ok = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+  return ok;
+}
+
+#define PEBSIM_AVX512 __attribute__((target("avx512f,avx512vl")))
+
+namespace {
+
+struct V3 {
+  __m512d x, y, z;
+};
+
+// Index vectors that turn eight Vec3 (three registers of interleaved x y z) into x, y and z
+// registers and back.
+alignas(64) constexpr std::int64_t de_x0[8] = {0, 3, 6, 9, 12, 15, 0, 0};
+alignas(64) constexpr std::int64_t de_x1[8] = {0, 1, 2, 3, 4, 5, 10, 13};
+alignas(64) constexpr std::int64_t de_y0[8] = {1, 4, 7, 10, 13, 0, 0, 0};
+alignas(64) constexpr std::int64_t de_y1[8] = {0, 1, 2, 3, 4, 8, 11, 14};
+alignas(64) constexpr std::int64_t de_z0[8] = {2, 5, 8, 11, 14, 0, 0, 0};
+alignas(64) constexpr std::int64_t de_z1[8] = {0, 1, 2, 3, 4, 9, 12, 15};
+alignas(64) constexpr std::int64_t in_a0[8] = {0, 8, 0, 1, 9, 0, 2, 10};
+alignas(64) constexpr std::int64_t in_a1[8] = {0, 1, 8, 3, 4, 9, 6, 7};
+alignas(64) constexpr std::int64_t in_b0[8] = {0, 3, 11, 0, 4, 12, 0, 5};
+alignas(64) constexpr std::int64_t in_b1[8] = {10, 1, 2, 11, 4, 5, 12, 7};
+alignas(64) constexpr std::int64_t in_c0[8] = {13, 0, 6, 14, 0, 7, 15, 0};
+alignas(64) constexpr std::int64_t in_c1[8] = {0, 13, 2, 3, 14, 5, 6, 15};
+
+PEBSIM_AVX512 inline __m512i index(const std::int64_t* p) {
+  return _mm512_load_si512(p);
+}
+
+// Eight consecutive Vec3 starting at p (only the first `count` are read; the rest read as 0).
+PEBSIM_AVX512 inline V3 load_vec3(const Vec3* p, unsigned count) {
+  const double* d = &p->x;
+  const std::uint32_t bits = count >= 8 ? 0xFFFFFFu : (1u << (3 * count)) - 1u;
+  const __m512d a = _mm512_maskz_loadu_pd(static_cast<__mmask8>(bits), d);
+  const __m512d b = _mm512_maskz_loadu_pd(static_cast<__mmask8>(bits >> 8), d + 8);
+  const __m512d c = _mm512_maskz_loadu_pd(static_cast<__mmask8>(bits >> 16), d + 16);
+  return {_mm512_permutex2var_pd(_mm512_permutex2var_pd(a, index(de_x0), b), index(de_x1), c),
+          _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, index(de_y0), b), index(de_y1), c),
+          _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, index(de_z0), b), index(de_z1), c)};
+}
+
+PEBSIM_AVX512 inline void store_vec3(Vec3* p, unsigned count, const V3& v) {
+  double* d = &p->x;
+  const std::uint32_t bits = count >= 8 ? 0xFFFFFFu : (1u << (3 * count)) - 1u;
+  const __m512d a =
+      _mm512_permutex2var_pd(_mm512_permutex2var_pd(v.x, index(in_a0), v.y), index(in_a1), v.z);
+  const __m512d b =
+      _mm512_permutex2var_pd(_mm512_permutex2var_pd(v.x, index(in_b0), v.y), index(in_b1), v.z);
+  const __m512d c =
+      _mm512_permutex2var_pd(_mm512_permutex2var_pd(v.x, index(in_c0), v.y), index(in_c1), v.z);
+  _mm512_mask_storeu_pd(d, static_cast<__mmask8>(bits), a);
+  _mm512_mask_storeu_pd(d + 8, static_cast<__mmask8>(bits >> 8), b);
+  _mm512_mask_storeu_pd(d + 16, static_cast<__mmask8>(bits >> 16), c);
+}
+
+// Gathers doubles at indices `i` (the masked form: GCC 12's plain gather reads an undefined
+// source register).
+PEBSIM_AVX512 inline __m512d gather(const double* base, __m256i i) {
+  return _mm512_mask_i32gather_pd(_mm512_setzero_pd(), 0xFF, i, base, 8);
+}
+// Gathers a Vec3 array at pebble indices `i3` (= 3 * index).
+PEBSIM_AVX512 inline V3 gather_vec3(const Vec3* base, __m256i i3) {
+  const double* d = &base->x;
+  return {gather(d, i3), gather(d + 1, i3), gather(d + 2, i3)};
+}
+
+PEBSIM_AVX512 inline __m512d add(__m512d a, __m512d b) {
+  return _mm512_add_pd(a, b);
+}
+PEBSIM_AVX512 inline __m512d sub(__m512d a, __m512d b) {
+  return _mm512_sub_pd(a, b);
+}
+PEBSIM_AVX512 inline __m512d mul(__m512d a, __m512d b) {
+  return _mm512_mul_pd(a, b);
+}
+PEBSIM_AVX512 inline __m512d negate(__m512d a) {  // flips the sign bit, as unary minus does
+  return _mm512_castsi512_pd(_mm512_xor_si512(
+      _mm512_castpd_si512(a), _mm512_set1_epi64(static_cast<long long>(1ULL << 63))));
+}
+// (a.x b.x + a.y b.y) + a.z b.z, in the order of dot() in core/vec3.hpp.
+PEBSIM_AVX512 inline __m512d dot(const V3& a, const V3& b) {
+  return add(add(mul(a.x, b.x), mul(a.y, b.y)), mul(a.z, b.z));
+}
+PEBSIM_AVX512 inline V3 cross(const V3& a, const V3& b) {
+  return {sub(mul(a.y, b.z), mul(a.z, b.y)), sub(mul(a.z, b.x), mul(a.x, b.z)),
+          sub(mul(a.x, b.y), mul(a.y, b.x))};
+}
+PEBSIM_AVX512 inline V3 scale(const V3& a, __m512d s) {
+  return {mul(a.x, s), mul(a.y, s), mul(a.z, s)};
+}
+PEBSIM_AVX512 inline V3 sub(const V3& a, const V3& b) {
+  return {sub(a.x, b.x), sub(a.y, b.y), sub(a.z, b.z)};
+}
+PEBSIM_AVX512 inline V3 add(const V3& a, const V3& b) {
+  return {add(a.x, b.x), add(a.y, b.y), add(a.z, b.z)};
+}
+PEBSIM_AVX512 inline V3 select(__mmask8 m, const V3& yes, const V3& no) {
+  return {_mm512_mask_blend_pd(m, no.x, yes.x), _mm512_mask_blend_pd(m, no.y, yes.y),
+          _mm512_mask_blend_pd(m, no.z, yes.z)};
+}
+PEBSIM_AVX512 inline V3 keep(__mmask8 m, const V3& a) {
+  return {_mm512_maskz_mov_pd(m, a.x), _mm512_maskz_mov_pd(m, a.y), _mm512_maskz_mov_pd(m, a.z)};
+}
+
+}  // namespace
+
+namespace {
+
+// Uniform: every pebble has the same radius and mass, so R* and m* are the constants of `in`
+// (computed by the same formula, hence the same numbers) and need neither gathers nor a division.
+template <bool Uniform>
+PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint32_t last,
+                            PairBlock& out) {
+  const ContactLaw& law = *in.law;
+  const __m512d zero = _mm512_setzero_pd();
+  const __m512d one = _mm512_set1_pd(1.0);
+  const __m512d half = _mm512_set1_pd(0.5);
+  const __m512d tiny = _mm512_set1_pd(1e-16);
+  const __m512d dt = _mm512_set1_pd(in.dt);
+  const __m512d elastic_factor = _mm512_set1_pd((4.0 / 3.0) * law.effective_modulus);
+  const __m512d normal_damping = _mm512_set1_pd(law.normal_damping_factor);
+  const __m512d tangential_damping = _mm512_set1_pd(law.tangential_damping_factor);
+  const __m512d tangential_stiffness = _mm512_set1_pd(law.tangential_stiffness_factor);
+  const __m512d friction = _mm512_set1_pd(law.friction);
+  const __m256i three = _mm256_set1_epi32(3);
+
+  for (std::uint32_t k = first; k < last; k += 8) {
+    const unsigned count = last - k < 8 ? last - k : 8;
+    const __mmask8 valid = static_cast<__mmask8>((1u << count) - 1u);
+    const std::size_t c = k - first;
+    // Tail lanes read pebble 0 against itself; they are masked out below.
+    const __m256i j = _mm256_maskz_loadu_epi32(valid, in.partner + k);
+    const __m256i i = _mm256_maskz_loadu_epi32(valid, in.owner + k);
+    const __m256i i3 = _mm256_mullo_epi32(i, three), j3 = _mm256_mullo_epi32(j, three);
+
+    const V3 xi = gather_vec3(in.position, i3), xj = gather_vec3(in.position, j3);
+    const __m512d ri = Uniform ? _mm512_set1_pd(in.uniform_radius) : gather(in.radius, i);
+    const __m512d rj = Uniform ? ri : gather(in.radius, j);
+    const V3 d = sub(xi, xj);
+    const __m512d dist2 = dot(d, d);
+    const __m512d rsum = add(ri, rj);
+    const __mmask8 touch = _mm512_mask_cmp_pd_mask(valid, dist2, mul(rsum, rsum), _CMP_LT_OQ);
+
+    V3 h{zero, zero, zero}, fpair{zero, zero, zero}, tqi{zero, zero, zero}, tqj{zero, zero, zero};
+    if (touch) {
+      const __m512d dist = _mm512_sqrt_pd(dist2);
+      const V3 nrm = scale(d, _mm512_div_pd(one, dist));  // from j to i
+      const __m512d overlap = sub(rsum, dist);
+      const __m512d ai = sub(ri, mul(half, overlap)), aj = sub(rj, mul(half, overlap));
+      const V3 vi = gather_vec3(in.velocity, i3), vj = gather_vec3(in.velocity, j3);
+      const V3 wi = gather_vec3(in.angular_velocity, i3);
+      const V3 wj = gather_vec3(in.angular_velocity, j3);
+      const V3 vrel = sub(sub(vi, vj), cross(add(scale(wi, ai), scale(wj, aj)), nrm));
+      const __m512d vn = dot(vrel, nrm);
+      const V3 vt = sub(vrel, scale(nrm, vn));
+
+      // keep_in_tangent_plane: rotate the history into the tangent plane, keeping its length.
+      h = load_vec3(in.history + k, count);
+      const __m512d hn = dot(h, nrm);
+      const __m512d h2 = dot(h, h);
+      const __mmask8 turn = _mm512_cmp_pd_mask(mul(hn, hn), mul(tiny, h2), _CMP_NLE_UQ);
+      const V3 h_plane = sub(h, scale(nrm, hn));
+      const __m512d h2new = sub(h2, mul(hn, hn));
+      const __mmask8 stretch = _mm512_mask_cmp_pd_mask(turn, h2new, zero, _CMP_GT_OQ);
+      const __m512d restore = _mm512_sqrt_pd(_mm512_div_pd(h2, h2new));
+      h = select(turn, h_plane, h);
+      h = select(stretch, scale(h, restore), h);
+
+      // R* = ri rj / (ri + rj), m* = mi mj / (mi + mj), with one division.
+      __m512d reff, meff;
+      if constexpr (Uniform) {
+        reff = _mm512_set1_pd(in.uniform_effective_radius);
+        meff = _mm512_set1_pd(in.uniform_effective_mass);
+      } else {
+        const __m512d mi = gather(in.mass, i);
+        const __m512d mj = gather(in.mass, j);
+        const __m512d msum = add(mi, mj);
+        const __m512d inv = _mm512_div_pd(one, mul(rsum, msum));
+        reff = mul(mul(mul(ri, rj), msum), inv);
+        meff = mul(mul(mul(mi, mj), rsum), inv);
+      }
+
+      // ContactLaw::evaluate.
+      const __m512d root = _mm512_sqrt_pd(mul(reff, overlap));
+      const __m512d elastic = mul(mul(elastic_factor, root), overlap);
+      const __m512d mass_root = _mm512_sqrt_pd(mul(meff, root));
+      const __m512d fn = sub(elastic, mul(mul(normal_damping, mass_root), vn));
+      const __m512d k_t = mul(tangential_stiffness, root);
+      h = add(h, scale(vt, dt));
+      const V3 spring = scale(h, negate(k_t));
+      const __m512d limit = mul(friction, _mm512_max_pd(fn, zero));
+      const __m512d spring2 = dot(spring, spring);
+      const __mmask8 slide = _mm512_cmp_pd_mask(spring2, mul(limit, limit), _CMP_GT_OQ);
+      V3 ft = sub(spring, scale(vt, mul(tangential_damping, mass_root)));
+      if (slide) {  // rare in a dense bed: most vectors skip the square root and division
+        const __m512d cap = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(spring2, zero, _CMP_GT_OQ),
+                                                limit, _mm512_sqrt_pd(spring2));
+        h = select(slide, scale(h, cap), h);
+        ft = select(slide, scale(spring, cap), ft);
+      }
+
+      fpair = keep(touch, add(scale(nrm, fn), ft));
+      const V3 tq = cross(nrm, ft);
+      tqi = keep(touch, scale(tq, ai));
+      tqj = keep(touch, scale(tq, aj));
+      h = keep(touch, h);
+    }
+    store_vec3(in.history + k, count, h);
+    _mm512_store_pd(out.fx + c, fpair.x);
+    _mm512_store_pd(out.fy + c, fpair.y);
+    _mm512_store_pd(out.fz + c, fpair.z);
+    _mm512_store_pd(out.tix + c, tqi.x);
+    _mm512_store_pd(out.tiy + c, tqi.y);
+    _mm512_store_pd(out.tiz + c, tqi.z);
+    _mm512_store_pd(out.tjx + c, tqj.x);
+    _mm512_store_pd(out.tjy + c, tqj.y);
+    _mm512_store_pd(out.tjz + c, tqj.z);
+  }
+}
+
+}  // namespace
+
+void evaluate_pair_block(const PairInput& in, std::uint32_t first, std::uint32_t last,
+                         PairBlock& out) {
+  if (in.uniform)
+    evaluate<true>(in, first, last, out);
+  else
+    evaluate<false>(in, first, last, out);
+}
+
+#endif
+
+}  // namespace pebsim::dem
