@@ -104,8 +104,9 @@ bool DemSystem::all_alike() const {
   return P.size() > 0;
 }
 
-bool DemSystem::update_neighbors() {
-  if (!rebuild_every_step_ && !list_.needs_rebuild(particles_.position)) return false;
+bool DemSystem::update_neighbors(int moved) {
+  const bool due = moved < 0 ? list_.needs_rebuild(particles_.position) : moved != 0;
+  if (!rebuild_every_step_ && !due) return false;
   // Every rebuild: all pebbles finite and inside (a leak or a blow-up is an error, not a result).
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     const Vec3& p = particles_.position[i];
@@ -162,40 +163,43 @@ bool DemSystem::uses_vector_kernel() const {
   return settings_.pair_kernel == PairKernel::automatic && vector_pair_kernel_available();
 }
 
-void DemSystem::wall_contacts(std::size_t i, Vec3& fi, Vec3& ti, Vec3& wall_sum) {
-  // Same law as the pairs, with R* = R_i, m* = m_i.
+void DemSystem::find_wall_hits(std::size_t i, std::vector<WallHit>& hits) {
+  // Each touched wall feature keeps its tangential history in one of the pebble's slots.
   int* slot_feature = wall_feature_.data() + i * max_wall_contacts;
   Vec3* slot_hist = wall_history_.data() + i * max_wall_contacts;
   bool touched[max_wall_contacts] = {false, false, false, false};
-  const Vec3 xi = particles_.position[i], vi = particles_.velocity[i];
-  const Vec3 wi = particles_.angular_velocity[i];
-  const double ri = particles_.radius[i], mi = particles_.mass[i];
-  const double dt = settings_.time_step;
-  const ContactLaw& wl = wall_law_;
-  cavity_.for_each_contact(xi, ri, [&](const geometry::WallContact& c) {
-    int s = -1;
-    for (int q = 0; q < max_wall_contacts; ++q)
-      if (slot_feature[q] == c.feature) s = q;
-    if (s < 0)
-      for (int q = 0; q < max_wall_contacts && s < 0; ++q)
-        if (slot_feature[q] < 0) s = q, slot_feature[q] = c.feature, slot_hist[q] = Vec3{};
-    Vec3 scratch{};
-    Vec3& h = s >= 0 ? slot_hist[s] : scratch;
-    if (s >= 0) touched[s] = true;
-    const Vec3& nrm = c.normal;
-    const double ai = ri - c.overlap;
-    const Vec3 vrel = vi - cross(wi * ai, nrm);
-    const double vn = dot(vrel, nrm);
-    const Vec3 vt = vrel - nrm * vn;
-    keep_in_tangent_plane(h, nrm);
-    Vec3 ft;
-    const double fn = wl.evaluate(ri, mi, c.overlap, vn, vt, dt, h, ft);
-    fi += nrm * fn + ft;
-    wall_sum += nrm * fn + ft;
-    ti -= cross(nrm, ft) * ai;
-  });
+  cavity_.for_each_contact(
+      particles_.position[i], particles_.radius[i], [&](const geometry::WallContact& c) {
+        int s = -1;
+        for (int q = 0; q < max_wall_contacts; ++q)
+          if (slot_feature[q] == c.feature) s = q;
+        if (s < 0)
+          for (int q = 0; q < max_wall_contacts && s < 0; ++q)
+            if (slot_feature[q] < 0) s = q, slot_feature[q] = c.feature, slot_hist[q] = Vec3{};
+        if (s >= 0) touched[s] = true;
+        hits.push_back({i, c.overlap, c.normal, s >= 0 ? slot_hist + s : nullptr});
+      });
   for (int q = 0; q < max_wall_contacts; ++q)
     if (!touched[q]) slot_feature[q] = -1;
+}
+
+void DemSystem::evaluate_wall_hit(const WallHit& hit, Vec3& force, Vec3& torque) const {
+  // Same law as the pairs, with R* = R_i, m* = m_i.
+  const std::size_t i = hit.pebble;
+  const Vec3 vi = particles_.velocity[i], wi = particles_.angular_velocity[i];
+  const double ri = particles_.radius[i], mi = particles_.mass[i];
+  const Vec3& nrm = hit.normal;
+  const double ai = ri - hit.overlap;
+  const Vec3 vrel = vi - cross(wi * ai, nrm);
+  const double vn = dot(vrel, nrm);
+  const Vec3 vt = vrel - nrm * vn;
+  Vec3 scratch{};  // a fifth simultaneous wall contact has no slot: its spring starts afresh
+  Vec3& h = hit.history ? *hit.history : scratch;
+  keep_in_tangent_plane(h, nrm);
+  Vec3 ft;
+  const double fn = wall_law_.evaluate(ri, mi, hit.overlap, vn, vt, settings_.time_step, h, ft);
+  force = nrm * fn + ft;
+  torque = cross(nrm, ft) * ai;  // the torque on the pebble is minus this
 }
 
 namespace {
@@ -210,8 +214,8 @@ std::pair<std::size_t, std::size_t> static_block(std::size_t n, int threads, int
 }
 }  // namespace
 
-void DemSystem::compute_forces() {
-  if (update_neighbors() || !forces_valid_) alike_ = all_alike();
+void DemSystem::compute_forces(int moved, bool initialised) {
+  if (update_neighbors(moved) || !forces_valid_) alike_ = all_alike();
   const std::size_t n = particles_.size();
   const int threads = n >= parallel_threshold ? omp_get_max_threads() : 1;
   // Thread 0 accumulates straight into the pebbles' force and torque, the others into buffers
@@ -252,12 +256,16 @@ void DemSystem::compute_forces() {
     Vec3* f = tid == 0 ? particles_.force.data() : force_buffer_.data() + (tid - 1) * n;
     Vec3* t = tid == 0 ? particles_.torque.data() : torque_buffer_.data() + (tid - 1) * n;
     Vec3 wall_sum{};
+    std::vector<WallHit> hits;
+    std::vector<Vec3> hit_force, hit_torque;
     // Every loop of a step uses the same static partition (contiguous blocks), so each thread
     // keeps the same pebbles (and their cache lines) from kick to forces to kick.
+    if (!initialised) {
 #pragma omp for schedule(static)
-    for (std::size_t i = 0; i < n; ++i) {
-      particles_.force[i] = settings_.gravity * mass[i] + particles_.external_force[i];
-      particles_.torque[i] = Vec3{};
+      for (std::size_t i = 0; i < n; ++i) {
+        particles_.force[i] = settings_.gravity * mass[i] + particles_.external_force[i];
+        particles_.torque[i] = Vec3{};
+      }
     }
     const auto [first, last] = static_block(n, threads, tid);
     if (vector_kernel) {
@@ -273,6 +281,16 @@ void DemSystem::compute_forces() {
           continue;
         }
         evaluate_pair_block(input, off[i0], off[i1], block);
+        // The block's wall contacts, found and then evaluated back to back (independent
+        // contacts in a row overlap their square-root chains).
+        hits.clear();
+        for (std::size_t i = i0; i < i1; ++i)
+          if (near_wall_[i]) find_wall_hits(i, hits);
+        hit_force.resize(hits.size());
+        hit_torque.resize(hits.size());
+        for (std::size_t q = 0; q < hits.size(); ++q)
+          evaluate_wall_hit(hits[q], hit_force[q], hit_torque[q]);
+        std::size_t next_hit = 0;
         for (std::size_t i = i0; i < i1; ++i) {
           Vec3 fi{}, ti{};
           if (off[i + 1] - off[i] > max_partners) too_many_partners = true;
@@ -285,7 +303,11 @@ void DemSystem::compute_forces() {
             f[j] -= fpair;
             t[j] -= Vec3{block.tjx[c], block.tjy[c], block.tjz[c]};
           }
-          if (near_wall_[i]) wall_contacts(i, fi, ti, wall_sum);
+          for (; next_hit < hits.size() && hits[next_hit].pebble == i; ++next_hit) {
+            fi += hit_force[next_hit];
+            wall_sum += hit_force[next_hit];
+            ti -= hit_torque[next_hit];
+          }
           f[i] += fi;
           t[i] += ti;
         }
@@ -342,7 +364,17 @@ void DemSystem::compute_forces() {
           f[j] -= fpair;
           t[j] -= tq * aj;
         }
-        if (near_wall_[i]) wall_contacts(i, fi, ti, wall_sum);
+        if (near_wall_[i]) {
+          hits.clear();
+          find_wall_hits(i, hits);
+          for (const WallHit& hit : hits) {
+            Vec3 force, torque;
+            evaluate_wall_hit(hit, force, torque);
+            fi += force;
+            wall_sum += force;
+            ti -= torque;
+          }
+        }
         f[i] += fi;
         t[i] += ti;
       }
@@ -376,13 +408,23 @@ void DemSystem::step() {
   const std::size_t n = particles_.size();
   const double dt = settings_.time_step, half = 0.5 * dt;
   auto& P = particles_;
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+  // Half kick and drift; in the same pass, the displacement test of the neighbour list and the
+  // body forces the contacts are then added to.
+  const std::vector<Vec3>& reference = list_.reference();
+  const bool listed = reference.size() == n;
+  const double limit2 = list_.rebuild_distance2();
+  const Vec3 g = settings_.gravity;
+  int moved = 0;
+#pragma omp parallel for schedule(static) reduction(| : moved) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     P.velocity[i] += P.force[i] * (half * P.inv_mass[i]);
     P.angular_velocity[i] += P.torque[i] * (half * P.inv_inertia[i]);
     P.position[i] += P.velocity[i] * dt;
+    if (listed) moved |= norm2(P.position[i] - reference[i]) <= limit2 ? 0 : 1;  // NaN: moved
+    P.force[i] = g * P.mass[i] + P.external_force[i];
+    P.torque[i] = Vec3{};
   }
-  compute_forces();
+  compute_forces(listed ? moved : -1, true);
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     P.velocity[i] += P.force[i] * (half * P.inv_mass[i]);

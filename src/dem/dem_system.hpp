@@ -110,11 +110,22 @@ class DemSystem {
   static constexpr int max_wall_contacts = 4;
   static constexpr std::uint32_t max_partners = 128;  // list partners of one pebble (dense: ~4-8)
 
-  void compute_forces();
-  /// Pebble-wall contacts of pebble i, added to fi, ti and the thread's wall sum.
-  void wall_contacts(std::size_t i, Vec3& fi, Vec3& ti, Vec3& wall_sum);
-  /// Rebuilds the list when needed; true when it did.
-  bool update_neighbors();
+  /// `moved`: whether some pebble moved past the list's skin (1), not (0), or unknown (-1);
+  /// `initialised`: the caller already set force = gravity + external and torque = 0.
+  void compute_forces(int moved = -1, bool initialised = false);
+  /// One pebble-wall contact of this step.
+  struct WallHit {
+    std::size_t pebble;
+    double overlap;
+    Vec3 normal;    // into the cavity
+    Vec3* history;  // the slot's tangential history; nullptr when all slots are taken
+  };
+  /// Appends pebble i's wall contacts to `hits` (and keeps its history slots).
+  void find_wall_hits(std::size_t i, std::vector<WallHit>& hits);
+  /// Force on the pebble and its torque term (torque = minus `torque`) of one wall contact.
+  void evaluate_wall_hit(const WallHit& hit, Vec3& force, Vec3& torque) const;
+  /// Rebuilds the list when needed (`moved` as in compute_forces); true when it did.
+  bool update_neighbors(int moved);
   /// True when all pebbles have the same radius and mass.
   bool all_alike() const;
   void find_wall_candidates();

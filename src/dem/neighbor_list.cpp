@@ -11,7 +11,7 @@ namespace pebsim::dem {
 
 bool NeighborList::needs_rebuild(const std::vector<Vec3>& position) const {
   if (reference_.size() != position.size()) return true;
-  const double limit2 = 0.25 * skin_ * skin_;
+  const double limit2 = rebuild_distance2();
   const std::size_t n = position.size();
   int moved = 0;
 #pragma omp parallel for schedule(static) reduction(| : moved) if (n >= parallel_threshold)

@@ -28,6 +28,10 @@ class NeighborList {
   double skin() const { return skin_; }
   /// True when some position moved more than skin/2 since the last build (or never built).
   bool needs_rebuild(const std::vector<Vec3>& position) const;
+  /// Positions at the last build, and the squared displacement beyond which a rebuild is due
+  /// (for callers that test displacements in their own loop).
+  const std::vector<Vec3>& reference() const { return reference_; }
+  double rebuild_distance2() const { return 0.25 * skin_ * skin_; }
   /// Rebuilds from the current positions, keeping the history of pairs that remain.
   void build(const std::vector<Vec3>& position, const std::vector<double>& radius);
   /// Renumbers pebbles after ParticleSet::permute(order) and rebuilds, keeping history.
