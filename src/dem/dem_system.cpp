@@ -269,8 +269,9 @@ void DemSystem::compute_forces(int moved, bool initialised) {
     }
     const auto [first, last] = static_block(n, threads, tid);
     if (vector_kernel) {
-      // Blocks of whole pebbles with at most PairBlock::capacity pairs: the vector pass evaluates
-      // the block's pairs, then the results are added in list order, as in the scalar loop.
+      // Blocks of whole pebbles with at most PairBlock::capacity listed pairs: the vector passes
+      // evaluate the block's touching pairs, then the results are added in list order, as in the
+      // scalar loop.
       PairBlock& block = pair_blocks_[tid];
       for (std::size_t i0 = first; i0 < last;) {
         std::size_t i1 = i0;
@@ -291,17 +292,18 @@ void DemSystem::compute_forces(int moved, bool initialised) {
         for (std::size_t q = 0; q < hits.size(); ++q)
           evaluate_wall_hit(hits[q], hit_force[q], hit_torque[q]);
         std::size_t next_hit = 0;
+        std::uint32_t next = 0;  // next touching pair of the block
         for (std::size_t i = i0; i < i1; ++i) {
           Vec3 fi{}, ti{};
           if (off[i + 1] - off[i] > max_partners) too_many_partners = true;
-          for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-            const std::size_t c = k - off[i0];
-            const std::uint32_t j = nbr[k];
-            const Vec3 fpair{block.fx[c], block.fy[c], block.fz[c]};
+          for (; next < block.touching && block.owner[next] == i; ++next) {
+            const std::uint32_t j = block.partner[next];
+            const Vec3 fpair{block.fx[next], block.fy[next], block.fz[next]};
+            hist[block.pair[next]] = Vec3{block.hx[next], block.hy[next], block.hz[next]};
             fi += fpair;
-            ti -= Vec3{block.tix[c], block.tiy[c], block.tiz[c]};
+            ti -= Vec3{block.tix[next], block.tiy[next], block.tiz[next]};
             f[j] -= fpair;
-            t[j] -= Vec3{block.tjx[c], block.tjy[c], block.tjz[c]};
+            t[j] -= Vec3{block.tjx[next], block.tjy[next], block.tjz[next]};
           }
           for (; next_hit < hits.size() && hits[next_hit].pebble == i; ++next_hit) {
             fi += hit_force[next_hit];

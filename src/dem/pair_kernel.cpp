@@ -1,5 +1,7 @@
 #include "dem/pair_kernel.hpp"
 
+#include <array>
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #define PEBSIM_HAVE_AVX512_KERNEL 1
@@ -130,6 +132,15 @@ PEBSIM_AVX512 inline V3 keep(__mmask8 m, const V3& a) {
 
 namespace {
 
+// Lane mask -> mask of the 24 doubles of eight interleaved Vec3.
+constexpr std::array<std::uint32_t, 256> vec3_element_masks = [] {
+  std::array<std::uint32_t, 256> m{};
+  for (unsigned lanes = 0; lanes < 256; ++lanes)
+    for (unsigned l = 0; l < 8; ++l)
+      if (lanes & (1u << l)) m[lanes] |= 7u << (3 * l);
+  return m;
+}();
+
 // Uniform: every pebble has the same radius and mass, so R* and m* are the constants of `in`
 // (computed by the same formula, hence the same numbers) and need neither gathers nor a division.
 template <bool Uniform>
@@ -147,16 +158,18 @@ PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint3
   const __m512d tangential_stiffness = _mm512_set1_pd(law.tangential_stiffness_factor);
   const __m512d friction = _mm512_set1_pd(law.friction);
   const __m256i three = _mm256_set1_epi32(3);
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
 
+  // Pass 1, over the listed pairs: which touch. Their indices and separations are packed into
+  // `out`; the others lose their history.
+  std::uint32_t touching = 0;
   for (std::uint32_t k = first; k < last; k += 8) {
     const unsigned count = last - k < 8 ? last - k : 8;
     const __mmask8 valid = static_cast<__mmask8>((1u << count) - 1u);
-    const std::size_t c = k - first;
     // Tail lanes read pebble 0 against itself; they are masked out below.
     const __m256i j = _mm256_maskz_loadu_epi32(valid, in.partner + k);
     const __m256i i = _mm256_maskz_loadu_epi32(valid, in.owner + k);
     const __m256i i3 = _mm256_mullo_epi32(i, three), j3 = _mm256_mullo_epi32(j, three);
-
     const V3 xi = gather_vec3(in.position, i3), xj = gather_vec3(in.position, j3);
     const __m512d ri = Uniform ? _mm512_set1_pd(in.uniform_radius) : gather(in.radius, i);
     const __m512d rj = Uniform ? ri : gather(in.radius, j);
@@ -164,81 +177,114 @@ PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint3
     const __m512d dist2 = dot(d, d);
     const __m512d rsum = add(ri, rj);
     const __mmask8 touch = _mm512_mask_cmp_pd_mask(valid, dist2, mul(rsum, rsum), _CMP_LT_OQ);
-
-    V3 h{zero, zero, zero}, fpair{zero, zero, zero}, tqi{zero, zero, zero}, tqj{zero, zero, zero};
-    if (touch) {
-      const __m512d dist = _mm512_sqrt_pd(dist2);
-      const V3 nrm = scale(d, _mm512_div_pd(one, dist));  // from j to i
-      const __m512d overlap = sub(rsum, dist);
-      const __m512d ai = sub(ri, mul(half, overlap)), aj = sub(rj, mul(half, overlap));
-      const V3 vi = gather_vec3(in.velocity, i3), vj = gather_vec3(in.velocity, j3);
-      const V3 wi = gather_vec3(in.angular_velocity, i3);
-      const V3 wj = gather_vec3(in.angular_velocity, j3);
-      const V3 vrel = sub(sub(vi, vj), cross(add(scale(wi, ai), scale(wj, aj)), nrm));
-      const __m512d vn = dot(vrel, nrm);
-      const V3 vt = sub(vrel, scale(nrm, vn));
-
-      // keep_in_tangent_plane: rotate the history into the tangent plane, keeping its length.
-      h = load_vec3(in.history + k, count);
-      const __m512d hn = dot(h, nrm);
-      const __m512d h2 = dot(h, h);
-      const __mmask8 turn = _mm512_cmp_pd_mask(mul(hn, hn), mul(tiny, h2), _CMP_NLE_UQ);
-      const V3 h_plane = sub(h, scale(nrm, hn));
-      const __m512d h2new = sub(h2, mul(hn, hn));
-      const __mmask8 stretch = _mm512_mask_cmp_pd_mask(turn, h2new, zero, _CMP_GT_OQ);
-      const __m512d restore = _mm512_sqrt_pd(_mm512_div_pd(h2, h2new));
-      h = select(turn, h_plane, h);
-      h = select(stretch, scale(h, restore), h);
-
-      // R* = ri rj / (ri + rj), m* = mi mj / (mi + mj), with one division.
-      __m512d reff, meff;
-      if constexpr (Uniform) {
-        reff = _mm512_set1_pd(in.uniform_effective_radius);
-        meff = _mm512_set1_pd(in.uniform_effective_mass);
-      } else {
-        const __m512d mi = gather(in.mass, i);
-        const __m512d mj = gather(in.mass, j);
-        const __m512d msum = add(mi, mj);
-        const __m512d inv = _mm512_div_pd(one, mul(rsum, msum));
-        reff = mul(mul(mul(ri, rj), msum), inv);
-        meff = mul(mul(mul(mi, mj), rsum), inv);
-      }
-
-      // ContactLaw::evaluate.
-      const __m512d root = _mm512_sqrt_pd(mul(reff, overlap));
-      const __m512d elastic = mul(mul(elastic_factor, root), overlap);
-      const __m512d mass_root = _mm512_sqrt_pd(mul(meff, root));
-      const __m512d fn = sub(elastic, mul(mul(normal_damping, mass_root), vn));
-      const __m512d k_t = mul(tangential_stiffness, root);
-      h = add(h, scale(vt, dt));
-      const V3 spring = scale(h, negate(k_t));
-      const __m512d limit = mul(friction, _mm512_max_pd(fn, zero));
-      const __m512d spring2 = dot(spring, spring);
-      const __mmask8 slide = _mm512_cmp_pd_mask(spring2, mul(limit, limit), _CMP_GT_OQ);
-      V3 ft = sub(spring, scale(vt, mul(tangential_damping, mass_root)));
-      if (slide) {  // rare in a dense bed: most vectors skip the square root and division
-        const __m512d cap = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(spring2, zero, _CMP_GT_OQ),
-                                                limit, _mm512_sqrt_pd(spring2));
-        h = select(slide, scale(h, cap), h);
-        ft = select(slide, scale(spring, cap), ft);
-      }
-
-      fpair = keep(touch, add(scale(nrm, fn), ft));
-      const V3 tq = cross(nrm, ft);
-      tqi = keep(touch, scale(tq, ai));
-      tqj = keep(touch, scale(tq, aj));
-      h = keep(touch, h);
+    // Compressed in registers, stored whole (the slack of PairBlock::stride takes the rest).
+    const std::uint32_t t = touching;
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out.pair + t),
+                        _mm256_maskz_compress_epi32(
+                            touch, _mm256_add_epi32(lane, _mm256_set1_epi32(static_cast<int>(k)))));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out.owner + t),
+                        _mm256_maskz_compress_epi32(touch, i));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(out.partner + t),
+                        _mm256_maskz_compress_epi32(touch, j));
+    _mm512_storeu_pd(out.dx + t, _mm512_maskz_compress_pd(touch, d.x));
+    _mm512_storeu_pd(out.dy + t, _mm512_maskz_compress_pd(touch, d.y));
+    _mm512_storeu_pd(out.dz + t, _mm512_maskz_compress_pd(touch, d.z));
+    _mm512_storeu_pd(out.dist2 + t, _mm512_maskz_compress_pd(touch, dist2));
+    touching += static_cast<std::uint32_t>(__builtin_popcount(touch));
+    const std::uint32_t lost = vec3_element_masks[static_cast<__mmask8>(valid & ~touch)];
+    if (lost) {
+      double* h = &in.history[k].x;
+      _mm512_mask_storeu_pd(h, static_cast<__mmask8>(lost), zero);
+      _mm512_mask_storeu_pd(h + 8, static_cast<__mmask8>(lost >> 8), zero);
+      _mm512_mask_storeu_pd(h + 16, static_cast<__mmask8>(lost >> 16), zero);
     }
-    store_vec3(in.history + k, count, h);
-    _mm512_store_pd(out.fx + c, fpair.x);
-    _mm512_store_pd(out.fy + c, fpair.y);
-    _mm512_store_pd(out.fz + c, fpair.z);
-    _mm512_store_pd(out.tix + c, tqi.x);
-    _mm512_store_pd(out.tiy + c, tqi.y);
-    _mm512_store_pd(out.tiz + c, tqi.z);
-    _mm512_store_pd(out.tjx + c, tqj.x);
-    _mm512_store_pd(out.tjy + c, tqj.y);
-    _mm512_store_pd(out.tjz + c, tqj.z);
+  }
+  out.touching = touching;
+
+  // Pass 2, over the touching pairs: the contact law.
+  for (std::uint32_t t = 0; t < touching; t += 8) {
+    const unsigned count = touching - t < 8 ? touching - t : 8;
+    const __mmask8 valid = static_cast<__mmask8>((1u << count) - 1u);
+    const __m256i k = _mm256_maskz_loadu_epi32(valid, out.pair + t);
+    const __m256i i = _mm256_maskz_loadu_epi32(valid, out.owner + t);
+    const __m256i j = _mm256_maskz_loadu_epi32(valid, out.partner + t);
+    const __m256i i3 = _mm256_mullo_epi32(i, three), j3 = _mm256_mullo_epi32(j, three);
+    const V3 d{_mm512_load_pd(out.dx + t), _mm512_load_pd(out.dy + t), _mm512_load_pd(out.dz + t)};
+    const __m512d dist2 = _mm512_load_pd(out.dist2 + t);
+    const __m512d ri = Uniform ? _mm512_set1_pd(in.uniform_radius) : gather(in.radius, i);
+    const __m512d rj = Uniform ? ri : gather(in.radius, j);
+    const __m512d rsum = add(ri, rj);
+
+    const __m512d dist = _mm512_sqrt_pd(dist2);
+    const V3 nrm = scale(d, _mm512_div_pd(one, dist));  // from j to i
+    const __m512d overlap = sub(rsum, dist);
+    const __m512d ai = sub(ri, mul(half, overlap)), aj = sub(rj, mul(half, overlap));
+    const V3 vi = gather_vec3(in.velocity, i3), vj = gather_vec3(in.velocity, j3);
+    const V3 wi = gather_vec3(in.angular_velocity, i3);
+    const V3 wj = gather_vec3(in.angular_velocity, j3);
+    const V3 vrel = sub(sub(vi, vj), cross(add(scale(wi, ai), scale(wj, aj)), nrm));
+    const __m512d vn = dot(vrel, nrm);
+    const V3 vt = sub(vrel, scale(nrm, vn));
+
+    // keep_in_tangent_plane: rotate the history into the tangent plane, keeping its length.
+    V3 h = gather_vec3(in.history, _mm256_mullo_epi32(k, three));
+    const __m512d hn = dot(h, nrm);
+    const __m512d h2 = dot(h, h);
+    const __mmask8 turn = _mm512_cmp_pd_mask(mul(hn, hn), mul(tiny, h2), _CMP_NLE_UQ);
+    const V3 h_plane = sub(h, scale(nrm, hn));
+    const __m512d h2new = sub(h2, mul(hn, hn));
+    const __mmask8 stretch = _mm512_mask_cmp_pd_mask(turn, h2new, zero, _CMP_GT_OQ);
+    h = select(turn, h_plane, h);
+    if (stretch) h = select(stretch, scale(h, _mm512_sqrt_pd(_mm512_div_pd(h2, h2new))), h);
+
+    // R* = ri rj / (ri + rj), m* = mi mj / (mi + mj), with one division.
+    __m512d reff, meff;
+    if constexpr (Uniform) {
+      reff = _mm512_set1_pd(in.uniform_effective_radius);
+      meff = _mm512_set1_pd(in.uniform_effective_mass);
+    } else {
+      const __m512d mi = gather(in.mass, i);
+      const __m512d mj = gather(in.mass, j);
+      const __m512d msum = add(mi, mj);
+      const __m512d inv = _mm512_div_pd(one, mul(rsum, msum));
+      reff = mul(mul(mul(ri, rj), msum), inv);
+      meff = mul(mul(mul(mi, mj), rsum), inv);
+    }
+
+    // ContactLaw::evaluate.
+    const __m512d root = _mm512_sqrt_pd(mul(reff, overlap));
+    const __m512d elastic = mul(mul(elastic_factor, root), overlap);
+    const __m512d mass_root = _mm512_sqrt_pd(mul(meff, root));
+    const __m512d fn = sub(elastic, mul(mul(normal_damping, mass_root), vn));
+    const __m512d k_t = mul(tangential_stiffness, root);
+    h = add(h, scale(vt, dt));
+    const V3 spring = scale(h, negate(k_t));
+    const __m512d limit = mul(friction, _mm512_max_pd(fn, zero));
+    const __m512d spring2 = dot(spring, spring);
+    const __mmask8 slide = _mm512_cmp_pd_mask(spring2, mul(limit, limit), _CMP_GT_OQ);
+    V3 ft = sub(spring, scale(vt, mul(tangential_damping, mass_root)));
+    if (slide) {  // rare in a dense bed: most vectors skip the square root and division
+      const __m512d cap = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(spring2, zero, _CMP_GT_OQ), limit,
+                                              _mm512_sqrt_pd(spring2));
+      h = select(slide, scale(h, cap), h);
+      ft = select(slide, scale(spring, cap), ft);
+    }
+
+    const V3 fpair = add(scale(nrm, fn), ft);
+    const V3 tq = cross(nrm, ft);
+    const V3 tqi = scale(tq, ai), tqj = scale(tq, aj);
+    _mm512_store_pd(out.hx + t, h.x);
+    _mm512_store_pd(out.hy + t, h.y);
+    _mm512_store_pd(out.hz + t, h.z);
+    _mm512_store_pd(out.fx + t, fpair.x);
+    _mm512_store_pd(out.fy + t, fpair.y);
+    _mm512_store_pd(out.fz + t, fpair.z);
+    _mm512_store_pd(out.tix + t, tqi.x);
+    _mm512_store_pd(out.tiy + t, tqi.y);
+    _mm512_store_pd(out.tiz + t, tqi.z);
+    _mm512_store_pd(out.tjx + t, tqj.x);
+    _mm512_store_pd(out.tjy + t, tqj.y);
+    _mm512_store_pd(out.tjz + t, tqj.z);
   }
 }
 

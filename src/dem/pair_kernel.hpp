@@ -20,10 +20,15 @@
 
 namespace pebsim::dem {
 
-/// Per-pair results of one block, indexed by pair - first pair of the block.
+/// The touching pairs of one block and their results, structure of arrays, in list order.
 struct PairBlock {
-  static constexpr std::size_t capacity = 512;  ///< pairs per block
-  static constexpr std::size_t stride = capacity + 8;
+  static constexpr std::size_t capacity = 512;               ///< listed pairs per block
+  static constexpr std::size_t stride = capacity + 8;        // slack for whole-vector stores
+  std::uint32_t touching = 0;                                ///< touching pairs in the block
+  alignas(64) std::uint32_t pair[stride];                    ///< list index k of each touching pair
+  alignas(64) std::uint32_t owner[stride], partner[stride];  ///< its i and j
+  alignas(64) double dx[stride], dy[stride], dz[stride], dist2[stride];  ///< x_i - x_j
+  alignas(64) double hx[stride], hy[stride], hz[stride];     ///< updated tangential history
   alignas(64) double fx[stride], fy[stride], fz[stride];     ///< force on i (on j: minus it)
   alignas(64) double tix[stride], tiy[stride], tiz[stride];  ///< a_i n x F_t (torque on i: minus)
   alignas(64) double tjx[stride], tjy[stride], tjz[stride];  ///< a_j n x F_t (torque on j: minus)
@@ -49,7 +54,8 @@ struct PairInput {
 /// True when this CPU (and its operating system) runs the AVX-512 kernel.
 bool vector_pair_kernel_available();
 
-/// Evaluates pairs [first, last) (last - first <= PairBlock::capacity) into `out`.
+/// Evaluates pairs [first, last) (last - first <= PairBlock::capacity) into `out`; the caller
+/// stores out.h* into the history of out.pair[t] and adds the forces and torques.
 /// Only call when vector_pair_kernel_available().
 void evaluate_pair_block(const PairInput& in, std::uint32_t first, std::uint32_t last,
                          PairBlock& out);
