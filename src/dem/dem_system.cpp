@@ -163,7 +163,7 @@ bool DemSystem::uses_vector_kernel() const {
   return settings_.pair_kernel == PairKernel::automatic && vector_pair_kernel_available();
 }
 
-void DemSystem::find_wall_hits(std::size_t i, std::vector<WallHit>& hits) {
+void DemSystem::find_wall_hits(std::size_t i, WallBlock& hits) {
   // Each touched wall feature keeps its tangential history in one of the pebble's slots.
   int* slot_feature = wall_feature_.data() + i * max_wall_contacts;
   Vec3* slot_hist = wall_history_.data() + i * max_wall_contacts;
@@ -177,29 +177,48 @@ void DemSystem::find_wall_hits(std::size_t i, std::vector<WallHit>& hits) {
           for (int q = 0; q < max_wall_contacts && s < 0; ++q)
             if (slot_feature[q] < 0) s = q, slot_feature[q] = c.feature, slot_hist[q] = Vec3{};
         if (s >= 0) touched[s] = true;
-        hits.push_back({i, c.overlap, c.normal, s >= 0 ? slot_hist + s : nullptr});
+        const auto slot = s >= 0 ? static_cast<std::int32_t>(i * max_wall_contacts + s) : -1;
+        hits.add(static_cast<std::uint32_t>(i), slot, c.overlap, c.normal);
       });
   for (int q = 0; q < max_wall_contacts; ++q)
     if (!touched[q]) slot_feature[q] = -1;
 }
 
-void DemSystem::evaluate_wall_hit(const WallHit& hit, Vec3& force, Vec3& torque) const {
+void DemSystem::evaluate_wall_hits(WallBlock& hits) const {
   // Same law as the pairs, with R* = R_i, m* = m_i.
-  const std::size_t i = hit.pebble;
-  const Vec3 vi = particles_.velocity[i], wi = particles_.angular_velocity[i];
-  const double ri = particles_.radius[i], mi = particles_.mass[i];
-  const Vec3& nrm = hit.normal;
-  const double ai = ri - hit.overlap;
-  const Vec3 vrel = vi - cross(wi * ai, nrm);
-  const double vn = dot(vrel, nrm);
-  const Vec3 vt = vrel - nrm * vn;
-  Vec3 scratch{};  // a fifth simultaneous wall contact has no slot: its spring starts afresh
-  Vec3& h = hit.history ? *hit.history : scratch;
-  keep_in_tangent_plane(h, nrm);
-  Vec3 ft;
-  const double fn = wall_law_.evaluate(ri, mi, hit.overlap, vn, vt, settings_.time_step, h, ft);
-  force = nrm * fn + ft;
-  torque = cross(nrm, ft) * ai;  // the torque on the pebble is minus this
+  hits.size_results();
+  for (std::size_t q = 0; q < hits.size(); ++q) {
+    const std::size_t i = hits.pebble[q];
+    const Vec3 vi = particles_.velocity[i], wi = particles_.angular_velocity[i];
+    const double ri = particles_.radius[i], mi = particles_.mass[i];
+    const Vec3 nrm{hits.nx[q], hits.ny[q], hits.nz[q]};
+    const double overlap = hits.overlap[q];
+    const double ai = ri - overlap;
+    const Vec3 vrel = vi - cross(wi * ai, nrm);
+    const double vn = dot(vrel, nrm);
+    const Vec3 vt = vrel - nrm * vn;
+    // A contact without a slot (a fifth simultaneous one) starts its spring afresh.
+    Vec3 h = hits.slot[q] >= 0 ? wall_history_[hits.slot[q]] : Vec3{};
+    keep_in_tangent_plane(h, nrm);
+    Vec3 ft;
+    const double fn = wall_law_.evaluate(ri, mi, overlap, vn, vt, settings_.time_step, h, ft);
+    const Vec3 force = nrm * fn + ft;
+    const Vec3 torque = cross(nrm, ft) * ai;  // the torque on the pebble is minus this
+    hits.fx[q] = force.x, hits.fy[q] = force.y, hits.fz[q] = force.z;
+    hits.tx[q] = torque.x, hits.ty[q] = torque.y, hits.tz[q] = torque.z;
+    hits.hx[q] = h.x, hits.hy[q] = h.y, hits.hz[q] = h.z;
+  }
+}
+
+void DemSystem::add_wall_hits(const WallBlock& hits, Vec3* f, Vec3* t, Vec3& wall_sum) {
+  for (std::size_t q = 0; q < hits.size(); ++q) {
+    const std::uint32_t i = hits.pebble[q];
+    const Vec3 force{hits.fx[q], hits.fy[q], hits.fz[q]};
+    f[i] += force;
+    wall_sum += force;
+    t[i] -= Vec3{hits.tx[q], hits.ty[q], hits.tz[q]};
+    if (hits.slot[q] >= 0) wall_history_[hits.slot[q]] = Vec3{hits.hx[q], hits.hy[q], hits.hz[q]};
+  }
 }
 
 namespace {
@@ -228,6 +247,7 @@ void DemSystem::compute_forces(int moved, bool initialised) {
   const bool vector_kernel = uses_vector_kernel();
   if (vector_kernel && pair_blocks_.size() != static_cast<std::size_t>(threads))
     pair_blocks_.resize(threads);
+  if (wall_blocks_.size() != static_cast<std::size_t>(threads)) wall_blocks_.resize(threads);
   const double dt = settings_.time_step;
   const Vec3* x = particles_.position.data();
   const Vec3* v = particles_.velocity.data();
@@ -248,6 +268,17 @@ void DemSystem::compute_forces(int moved, bool initialised) {
     input.uniform_effective_radius = r * r * msum * inv;
     input.uniform_effective_mass = m * m * rsum * inv;
   }
+  const ContactLaw wl = wall_law_;
+  const WallInput wall_input{v,
+                             w,
+                             rad,
+                             mass,
+                             wall_history_.data(),
+                             &wl,
+                             dt,
+                             alike_,
+                             alike_ ? rad[0] : 0.0,
+                             alike_ ? mass[0] : 0.0};
   bool too_many_partners = false;
 
 #pragma omp parallel num_threads(threads) reduction(|| : too_many_partners)
@@ -256,8 +287,7 @@ void DemSystem::compute_forces(int moved, bool initialised) {
     Vec3* f = tid == 0 ? particles_.force.data() : force_buffer_.data() + (tid - 1) * n;
     Vec3* t = tid == 0 ? particles_.torque.data() : torque_buffer_.data() + (tid - 1) * n;
     Vec3 wall_sum{};
-    std::vector<WallHit> hits;
-    std::vector<Vec3> hit_force, hit_torque;
+    WallBlock& hits = wall_blocks_[tid];
     // Every loop of a step uses the same static partition (contiguous blocks), so each thread
     // keeps the same pebbles (and their cache lines) from kick to forces to kick.
     if (!initialised) {
@@ -268,58 +298,31 @@ void DemSystem::compute_forces(int moved, bool initialised) {
       }
     }
     const auto [first, last] = static_block(n, threads, tid);
+    // Both paths add the contributions in the same order: first every pair of the thread's
+    // pebbles in list order (to both pebbles of the pair), then every wall contact in pebble order.
     if (vector_kernel) {
       // Blocks of whole pebbles with at most PairBlock::capacity listed pairs: the vector passes
-      // evaluate the block's touching pairs, then the results are added in list order, as in the
-      // scalar loop.
+      // evaluate the block's touching pairs, then the results are added pair by pair.
       PairBlock& block = pair_blocks_[tid];
       for (std::size_t i0 = first; i0 < last;) {
         std::size_t i1 = i0;
-        while (i1 < last && off[i1 + 1] - off[i0] <= PairBlock::capacity) ++i1;
+        while (i1 < last && off[i1 + 1] - off[i0] <= PairBlock::capacity) {
+          if (off[i1 + 1] - off[i1] > max_partners) too_many_partners = true;
+          ++i1;
+        }
         if (i1 == i0) {  // one pebble with more partners than a block holds: a blown-up bed
           too_many_partners = true;
           ++i0;
           continue;
         }
         evaluate_pair_block(input, off[i0], off[i1], block);
-        // The block's wall contacts, found and then evaluated back to back (independent
-        // contacts in a row overlap their square-root chains).
-        hits.clear();
-        for (std::size_t i = i0; i < i1; ++i)
-          if (near_wall_[i]) find_wall_hits(i, hits);
-        hit_force.resize(hits.size());
-        hit_torque.resize(hits.size());
-        for (std::size_t q = 0; q < hits.size(); ++q)
-          evaluate_wall_hit(hits[q], hit_force[q], hit_torque[q]);
-        std::size_t next_hit = 0;
-        std::uint32_t next = 0;  // next touching pair of the block
-        for (std::size_t i = i0; i < i1; ++i) {
-          Vec3 fi{}, ti{};
-          if (off[i + 1] - off[i] > max_partners) too_many_partners = true;
-          for (; next < block.touching && block.owner[next] == i; ++next) {
-            const std::uint32_t j = block.partner[next];
-            const Vec3 fpair{block.fx[next], block.fy[next], block.fz[next]};
-            hist[block.pair[next]] = Vec3{block.hx[next], block.hy[next], block.hz[next]};
-            fi += fpair;
-            ti -= Vec3{block.tix[next], block.tiy[next], block.tiz[next]};
-            f[j] -= fpair;
-            t[j] -= Vec3{block.tjx[next], block.tjy[next], block.tjz[next]};
-          }
-          for (; next_hit < hits.size() && hits[next_hit].pebble == i; ++next_hit) {
-            fi += hit_force[next_hit];
-            wall_sum += hit_force[next_hit];
-            ti -= hit_torque[next_hit];
-          }
-          f[i] += fi;
-          t[i] += ti;
-        }
+        accumulate_pairs(block, input.uniform, f, t, hist);
         i0 = i1;
       }
     } else {
       for (std::size_t i = first; i < last; ++i) {
         const Vec3 xi = x[i], vi = v[i], wi = w[i];
         const double ri = rad[i], mi = mass[i];
-        Vec3 fi{}, ti{};
         // Pass 1, branch-free: which list partners touch i (about two in three in a dense bed).
         std::uint32_t touching[max_partners];
         std::uint32_t count = 0;
@@ -361,25 +364,26 @@ void DemSystem::compute_forces(int moved, bool initialised) {
           const double fn = pl.evaluate(reff, meff, overlap, vn, vt, dt, h, ft);
           const Vec3 fpair = nrm * fn + ft;
           const Vec3 tq = cross(nrm, ft);  // torque on i is -ai n x F_t, on j -aj n x F_t
-          fi += fpair;
-          ti -= tq * ai;
+          f[i] += fpair;
+          t[i] -= tq * ai;
           f[j] -= fpair;
           t[j] -= tq * aj;
         }
-        if (near_wall_[i]) {
-          hits.clear();
-          find_wall_hits(i, hits);
-          for (const WallHit& hit : hits) {
-            Vec3 force, torque;
-            evaluate_wall_hit(hit, force, torque);
-            fi += force;
-            wall_sum += force;
-            ti -= torque;
-          }
-        }
-        f[i] += fi;
-        t[i] += ti;
       }
+    }
+    // Walls, in blocks of pebbles: contacts found, evaluated back to back (independent contacts in
+    // a row overlap their square-root chains), then added.
+    constexpr std::size_t wall_block_pebbles = 256;
+    for (std::size_t i0 = first; i0 < last; i0 += wall_block_pebbles) {
+      hits.clear();
+      for (std::size_t i = i0; i < std::min(last, i0 + wall_block_pebbles); ++i)
+        if (near_wall_[i]) find_wall_hits(i, hits);
+      if (hits.size() == 0) continue;
+      if (vector_kernel)
+        evaluate_wall_block(wall_input, hits);
+      else
+        evaluate_wall_hits(hits);
+      add_wall_hits(hits, f, t, wall_sum);
     }
     wall_force_buffer_[tid] = wall_sum;
     // Add the other threads' buffers in thread order (deterministic for a fixed thread count).

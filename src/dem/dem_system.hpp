@@ -113,17 +113,13 @@ class DemSystem {
   /// `moved`: whether some pebble moved past the list's skin (1), not (0), or unknown (-1);
   /// `initialised`: the caller already set force = gravity + external and torque = 0.
   void compute_forces(int moved = -1, bool initialised = false);
-  /// One pebble-wall contact of this step.
-  struct WallHit {
-    std::size_t pebble;
-    double overlap;
-    Vec3 normal;    // into the cavity
-    Vec3* history;  // the slot's tangential history; nullptr when all slots are taken
-  };
   /// Appends pebble i's wall contacts to `hits` (and keeps its history slots).
-  void find_wall_hits(std::size_t i, std::vector<WallHit>& hits);
-  /// Force on the pebble and its torque term (torque = minus `torque`) of one wall contact.
-  void evaluate_wall_hit(const WallHit& hit, Vec3& force, Vec3& torque) const;
+  void find_wall_hits(std::size_t i, WallBlock& hits);
+  /// The scalar wall law: fills the results of `hits`.
+  void evaluate_wall_hits(WallBlock& hits) const;
+  /// Adds the results of `hits` to the forces f, torques t and wall_sum, and stores their
+  /// histories.
+  void add_wall_hits(const WallBlock& hits, Vec3* f, Vec3* t, Vec3& wall_sum);
   /// Rebuilds the list when needed (`moved` as in compute_forces); true when it did.
   bool update_neighbors(int moved);
   /// True when all pebbles have the same radius and mass.
@@ -144,6 +140,7 @@ class DemSystem {
   std::vector<Vec3> force_buffer_, torque_buffer_;  // per thread
   std::vector<Vec3> wall_force_buffer_;             // per thread
   std::vector<PairBlock> pair_blocks_;              // per thread, for the vector kernel
+  std::vector<WallBlock> wall_blocks_;              // per thread
   Vec3 wall_force_;
   double time_ = 0.0;
   std::int64_t steps_ = 0;

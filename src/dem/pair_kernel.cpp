@@ -17,6 +17,8 @@ bool vector_pair_kernel_available() {
   return false;
 }
 void evaluate_pair_block(const PairInput&, std::uint32_t, std::uint32_t, PairBlock&) {}
+void evaluate_wall_block(const WallInput&, WallBlock&) {}
+void accumulate_pairs(const PairBlock&, bool, Vec3*, Vec3*, Vec3*) {}
 
 #else
 
@@ -79,6 +81,23 @@ PEBSIM_AVX512 inline void store_vec3(Vec3* p, unsigned count, const V3& v) {
   _mm512_mask_storeu_pd(d + 16, static_cast<__mmask8>(bits >> 16), c);
 }
 
+// Eight 3-vectors as padded [x y z 0] quadruples, two per register, at out[0 .. 32).
+alignas(64) constexpr std::int64_t quad_xy[4][8] = {{0, 8, 0, 0, 1, 9, 0, 0},
+                                                    {2, 10, 0, 0, 3, 11, 0, 0},
+                                                    {4, 12, 0, 0, 5, 13, 0, 0},
+                                                    {6, 14, 0, 0, 7, 15, 0, 0}};
+alignas(64) constexpr std::int64_t quad_z[4][8] = {{0, 1, 8, 0, 4, 5, 9, 0},
+                                                   {0, 1, 10, 0, 4, 5, 11, 0},
+                                                   {0, 1, 12, 0, 4, 5, 13, 0},
+                                                   {0, 1, 14, 0, 4, 5, 15, 0}};
+
+PEBSIM_AVX512 inline void store_quads(double* out, const V3& v) {
+  for (int q = 0; q < 4; ++q) {
+    const __m512d xy = _mm512_permutex2var_pd(v.x, index(quad_xy[q]), v.y);
+    _mm512_store_pd(out + 8 * q, _mm512_maskz_permutex2var_pd(0x77, xy, index(quad_z[q]), v.z));
+  }
+}
+
 // Gathers doubles at indices `i` (the masked form: GCC 12's plain gather reads an undefined
 // source register).
 PEBSIM_AVX512 inline __m512d gather(const double* base, __m256i i) {
@@ -132,6 +151,56 @@ PEBSIM_AVX512 inline V3 keep(__mmask8 m, const V3& a) {
 
 namespace {
 
+// ContactLaw::evaluate, preceded by keep_in_tangent_plane, on eight contacts: the constants
+// broadcast once per block.
+struct Law {
+  __m512d zero, tiny, dt, elastic_factor, normal_damping, tangential_damping, tangential_stiffness,
+      friction;
+
+  PEBSIM_AVX512 Law(const ContactLaw& law, double time_step)
+      : zero(_mm512_setzero_pd()),
+        tiny(_mm512_set1_pd(1e-16)),
+        dt(_mm512_set1_pd(time_step)),
+        elastic_factor(_mm512_set1_pd((4.0 / 3.0) * law.effective_modulus)),
+        normal_damping(_mm512_set1_pd(law.normal_damping_factor)),
+        tangential_damping(_mm512_set1_pd(law.tangential_damping_factor)),
+        tangential_stiffness(_mm512_set1_pd(law.tangential_stiffness_factor)),
+        friction(_mm512_set1_pd(law.friction)) {}
+
+  /// Updates the history h in place, returns the normal force and writes the tangential one.
+  PEBSIM_AVX512 __m512d apply(const V3& nrm, __m512d overlap, __m512d vn, const V3& vt,
+                              __m512d reff, __m512d meff, V3& h, V3& ft) const {
+    // keep_in_tangent_plane: rotate the history into the tangent plane, keeping its length.
+    const __m512d hn = dot(h, nrm);
+    const __m512d h2 = dot(h, h);
+    const __mmask8 turn = _mm512_cmp_pd_mask(mul(hn, hn), mul(tiny, h2), _CMP_NLE_UQ);
+    const V3 h_plane = sub(h, scale(nrm, hn));
+    const __m512d h2new = sub(h2, mul(hn, hn));
+    const __mmask8 stretch = _mm512_mask_cmp_pd_mask(turn, h2new, zero, _CMP_GT_OQ);
+    h = select(turn, h_plane, h);
+    if (stretch) h = select(stretch, scale(h, _mm512_sqrt_pd(_mm512_div_pd(h2, h2new))), h);
+    // ContactLaw::evaluate.
+    const __m512d root = _mm512_sqrt_pd(mul(reff, overlap));
+    const __m512d elastic = mul(mul(elastic_factor, root), overlap);
+    const __m512d mass_root = _mm512_sqrt_pd(mul(meff, root));
+    const __m512d fn = sub(elastic, mul(mul(normal_damping, mass_root), vn));
+    const __m512d k_t = mul(tangential_stiffness, root);
+    h = add(h, scale(vt, dt));
+    const V3 spring = scale(h, negate(k_t));
+    const __m512d limit = mul(friction, _mm512_max_pd(fn, zero));
+    const __m512d spring2 = dot(spring, spring);
+    const __mmask8 slide = _mm512_cmp_pd_mask(spring2, mul(limit, limit), _CMP_GT_OQ);
+    ft = sub(spring, scale(vt, mul(tangential_damping, mass_root)));
+    if (slide) {  // rare in a dense bed: most vectors skip the square root and division
+      const __m512d cap = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(spring2, zero, _CMP_GT_OQ), limit,
+                                              _mm512_sqrt_pd(spring2));
+      h = select(slide, scale(h, cap), h);
+      ft = select(slide, scale(spring, cap), ft);
+    }
+    return fn;
+  }
+};
+
 // Lane mask -> mask of the 24 doubles of eight interleaved Vec3.
 constexpr std::array<std::uint32_t, 256> vec3_element_masks = [] {
   std::array<std::uint32_t, 256> m{};
@@ -146,17 +215,10 @@ constexpr std::array<std::uint32_t, 256> vec3_element_masks = [] {
 template <bool Uniform>
 PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint32_t last,
                             PairBlock& out) {
-  const ContactLaw& law = *in.law;
+  const Law law(*in.law, in.dt);
   const __m512d zero = _mm512_setzero_pd();
   const __m512d one = _mm512_set1_pd(1.0);
   const __m512d half = _mm512_set1_pd(0.5);
-  const __m512d tiny = _mm512_set1_pd(1e-16);
-  const __m512d dt = _mm512_set1_pd(in.dt);
-  const __m512d elastic_factor = _mm512_set1_pd((4.0 / 3.0) * law.effective_modulus);
-  const __m512d normal_damping = _mm512_set1_pd(law.normal_damping_factor);
-  const __m512d tangential_damping = _mm512_set1_pd(law.tangential_damping_factor);
-  const __m512d tangential_stiffness = _mm512_set1_pd(law.tangential_stiffness_factor);
-  const __m512d friction = _mm512_set1_pd(law.friction);
   const __m256i three = _mm256_set1_epi32(3);
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
 
@@ -226,17 +288,7 @@ PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint3
     const __m512d vn = dot(vrel, nrm);
     const V3 vt = sub(vrel, scale(nrm, vn));
 
-    // keep_in_tangent_plane: rotate the history into the tangent plane, keeping its length.
     V3 h = gather_vec3(in.history, _mm256_mullo_epi32(k, three));
-    const __m512d hn = dot(h, nrm);
-    const __m512d h2 = dot(h, h);
-    const __mmask8 turn = _mm512_cmp_pd_mask(mul(hn, hn), mul(tiny, h2), _CMP_NLE_UQ);
-    const V3 h_plane = sub(h, scale(nrm, hn));
-    const __m512d h2new = sub(h2, mul(hn, hn));
-    const __mmask8 stretch = _mm512_mask_cmp_pd_mask(turn, h2new, zero, _CMP_GT_OQ);
-    h = select(turn, h_plane, h);
-    if (stretch) h = select(stretch, scale(h, _mm512_sqrt_pd(_mm512_div_pd(h2, h2new))), h);
-
     // R* = ri rj / (ri + rj), m* = mi mj / (mi + mj), with one division.
     __m512d reff, meff;
     if constexpr (Uniform) {
@@ -250,41 +302,65 @@ PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint3
       reff = mul(mul(mul(ri, rj), msum), inv);
       meff = mul(mul(mul(mi, mj), rsum), inv);
     }
-
-    // ContactLaw::evaluate.
-    const __m512d root = _mm512_sqrt_pd(mul(reff, overlap));
-    const __m512d elastic = mul(mul(elastic_factor, root), overlap);
-    const __m512d mass_root = _mm512_sqrt_pd(mul(meff, root));
-    const __m512d fn = sub(elastic, mul(mul(normal_damping, mass_root), vn));
-    const __m512d k_t = mul(tangential_stiffness, root);
-    h = add(h, scale(vt, dt));
-    const V3 spring = scale(h, negate(k_t));
-    const __m512d limit = mul(friction, _mm512_max_pd(fn, zero));
-    const __m512d spring2 = dot(spring, spring);
-    const __mmask8 slide = _mm512_cmp_pd_mask(spring2, mul(limit, limit), _CMP_GT_OQ);
-    V3 ft = sub(spring, scale(vt, mul(tangential_damping, mass_root)));
-    if (slide) {  // rare in a dense bed: most vectors skip the square root and division
-      const __m512d cap = _mm512_maskz_div_pd(_mm512_cmp_pd_mask(spring2, zero, _CMP_GT_OQ), limit,
-                                              _mm512_sqrt_pd(spring2));
-      h = select(slide, scale(h, cap), h);
-      ft = select(slide, scale(spring, cap), ft);
-    }
+    V3 ft;
+    const __m512d fn = law.apply(nrm, overlap, vn, vt, reff, meff, h, ft);
 
     const V3 fpair = add(scale(nrm, fn), ft);
     const V3 tq = cross(nrm, ft);
-    const V3 tqi = scale(tq, ai), tqj = scale(tq, aj);
-    _mm512_store_pd(out.hx + t, h.x);
-    _mm512_store_pd(out.hy + t, h.y);
-    _mm512_store_pd(out.hz + t, h.z);
-    _mm512_store_pd(out.fx + t, fpair.x);
-    _mm512_store_pd(out.fy + t, fpair.y);
-    _mm512_store_pd(out.fz + t, fpair.z);
-    _mm512_store_pd(out.tix + t, tqi.x);
-    _mm512_store_pd(out.tiy + t, tqi.y);
-    _mm512_store_pd(out.tiz + t, tqi.z);
-    _mm512_store_pd(out.tjx + t, tqj.x);
-    _mm512_store_pd(out.tjy + t, tqj.y);
-    _mm512_store_pd(out.tjz + t, tqj.z);
+    store_quads(out.history + 4 * t, h);
+    store_quads(out.force + 4 * t, fpair);
+    store_quads(out.torque_i + 4 * t, scale(tq, ai));
+    if constexpr (!Uniform)  // alike pebbles have a_i = a_j: torque_i serves both
+      store_quads(out.torque_j + 4 * t, scale(tq, aj));
+  }
+}
+
+template <bool Uniform>
+PEBSIM_AVX512 void evaluate_walls(const WallInput& in, WallBlock& out) {
+  const Law law(*in.law, in.dt);
+  const __m512d zero = _mm512_setzero_pd();
+  const __m256i three = _mm256_set1_epi32(3);
+  const std::uint32_t size = static_cast<std::uint32_t>(out.size());
+  out.size_results();
+  for (std::uint32_t q = 0; q < size; q += 8) {
+    const unsigned count = size - q < 8 ? size - q : 8;
+    const __mmask8 valid = static_cast<__mmask8>((1u << count) - 1u);
+    const __m256i i = _mm256_maskz_loadu_epi32(valid, out.pebble.data() + q);
+    const __m256i i3 = _mm256_mullo_epi32(i, three);
+    const __m256i slot = _mm256_maskz_loadu_epi32(valid, out.slot.data() + q);
+    const __mmask8 has_slot =
+        _mm256_mask_cmp_epi32_mask(valid, slot, _mm256_setzero_si256(), _MM_CMPINT_NLT);
+    const __m512d overlap = _mm512_maskz_loadu_pd(valid, out.overlap.data() + q);
+    const V3 nrm{_mm512_maskz_loadu_pd(valid, out.nx.data() + q),
+                 _mm512_maskz_loadu_pd(valid, out.ny.data() + q),
+                 _mm512_maskz_loadu_pd(valid, out.nz.data() + q)};
+    // Same law as the pairs, with R* = R_i, m* = m_i.
+    const __m512d ri = Uniform ? _mm512_set1_pd(in.uniform_radius) : gather(in.radius, i);
+    const __m512d mi = Uniform ? _mm512_set1_pd(in.uniform_mass) : gather(in.mass, i);
+    const __m512d ai = sub(ri, overlap);
+    const V3 vi = gather_vec3(in.velocity, i3), wi = gather_vec3(in.angular_velocity, i3);
+    const V3 vrel = sub(vi, cross(scale(wi, ai), nrm));
+    const __m512d vn = dot(vrel, nrm);
+    const V3 vt = sub(vrel, scale(nrm, vn));
+    // A contact without a slot starts its spring afresh.
+    const __m256i s3 = _mm256_mullo_epi32(slot, three);
+    const double* hb = &in.history->x;
+    V3 h{_mm512_mask_i32gather_pd(zero, has_slot, s3, hb, 8),
+         _mm512_mask_i32gather_pd(zero, has_slot, s3, hb + 1, 8),
+         _mm512_mask_i32gather_pd(zero, has_slot, s3, hb + 2, 8)};
+    V3 ft;
+    const __m512d fn = law.apply(nrm, overlap, vn, vt, ri, mi, h, ft);
+    const V3 force = add(scale(nrm, fn), ft);
+    const V3 torque = scale(cross(nrm, ft), ai);
+    _mm512_mask_storeu_pd(out.fx.data() + q, valid, force.x);
+    _mm512_mask_storeu_pd(out.fy.data() + q, valid, force.y);
+    _mm512_mask_storeu_pd(out.fz.data() + q, valid, force.z);
+    _mm512_mask_storeu_pd(out.tx.data() + q, valid, torque.x);
+    _mm512_mask_storeu_pd(out.ty.data() + q, valid, torque.y);
+    _mm512_mask_storeu_pd(out.tz.data() + q, valid, torque.z);
+    _mm512_mask_storeu_pd(out.hx.data() + q, valid, h.x);
+    _mm512_mask_storeu_pd(out.hy.data() + q, valid, h.y);
+    _mm512_mask_storeu_pd(out.hz.data() + q, valid, h.z);
   }
 }
 
@@ -296,6 +372,31 @@ void evaluate_pair_block(const PairInput& in, std::uint32_t first, std::uint32_t
     evaluate<true>(in, first, last, out);
   else
     evaluate<false>(in, first, last, out);
+}
+
+PEBSIM_AVX512 void accumulate_pairs(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t,
+                                    Vec3* history) {
+  // The additions of the scalar loop, in its order (list order).
+  const double* torque_j = uniform ? pairs.torque_i : pairs.torque_j;
+  for (std::uint32_t q = 0; q < pairs.touching; ++q) {
+    const std::uint32_t i = pairs.owner[q], j = pairs.partner[q];
+    const double* force = pairs.force + 4 * q;
+    const double* ti = pairs.torque_i + 4 * q;
+    const double* tj = torque_j + 4 * q;
+    const double* h = pairs.history + 4 * q;
+    history[pairs.pair[q]] = Vec3{h[0], h[1], h[2]};
+    f[i] += Vec3{force[0], force[1], force[2]};
+    t[i] -= Vec3{ti[0], ti[1], ti[2]};
+    f[j] -= Vec3{force[0], force[1], force[2]};
+    t[j] -= Vec3{tj[0], tj[1], tj[2]};
+  }
+}
+
+void evaluate_wall_block(const WallInput& in, WallBlock& out) {
+  if (in.uniform)
+    evaluate_walls<true>(in, out);
+  else
+    evaluate_walls<false>(in, out);
 }
 
 #endif

@@ -14,24 +14,27 @@
 /// DemKernel.VectorPairLoopMatchesScalar checks it.
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "core/vec3.hpp"
 #include "dem/contact_law.hpp"
 
 namespace pebsim::dem {
 
-/// The touching pairs of one block and their results, structure of arrays, in list order.
+/// The touching pairs of one block and their results, in list order. Indices and separations are
+/// structure of arrays; the results are padded 3-vectors [x y z 0], ready for the accumulation.
 struct PairBlock {
-  static constexpr std::size_t capacity = 512;               ///< listed pairs per block
+  static constexpr std::size_t capacity = 256;               ///< listed pairs per block
   static constexpr std::size_t stride = capacity + 8;        // slack for whole-vector stores
   std::uint32_t touching = 0;                                ///< touching pairs in the block
   alignas(64) std::uint32_t pair[stride];                    ///< list index k of each touching pair
   alignas(64) std::uint32_t owner[stride], partner[stride];  ///< its i and j
   alignas(64) double dx[stride], dy[stride], dz[stride], dist2[stride];  ///< x_i - x_j
-  alignas(64) double hx[stride], hy[stride], hz[stride];     ///< updated tangential history
-  alignas(64) double fx[stride], fy[stride], fz[stride];     ///< force on i (on j: minus it)
-  alignas(64) double tix[stride], tiy[stride], tiz[stride];  ///< a_i n x F_t (torque on i: minus)
-  alignas(64) double tjx[stride], tjy[stride], tjz[stride];  ///< a_j n x F_t (torque on j: minus)
+  alignas(64) double history[4 * stride];   ///< updated tangential history
+  alignas(64) double force[4 * stride];     ///< force on i (on j: minus it)
+  alignas(64) double torque_i[4 * stride];  ///< a_i n x F_t (torque on i: minus it)
+  /// a_j n x F_t (torque on j: minus it); not written for alike pebbles, where it equals torque_i.
+  alignas(64) double torque_j[4 * stride];
 };
 
 /// What the vector pass reads.
@@ -51,13 +54,64 @@ struct PairInput {
   double uniform_radius = 0.0, uniform_effective_radius = 0.0, uniform_effective_mass = 0.0;
 };
 
+/// The pebble-wall contacts of one block of pebbles, structure of arrays, in pebble order.
+struct WallBlock {
+  std::vector<std::uint32_t> pebble;
+  std::vector<std::int32_t> slot;  ///< index of its tangential history; -1: none (starts afresh)
+  std::vector<double> overlap, nx, ny, nz;  ///< and the unit normal into the cavity
+  std::vector<double> fx, fy, fz;           ///< force on the pebble
+  std::vector<double> tx, ty, tz;           ///< a n x F_t (torque on the pebble: minus it)
+  std::vector<double> hx, hy, hz;           ///< updated tangential history
+
+  std::size_t size() const { return pebble.size(); }
+  void clear() {
+    for (auto* v : {&overlap, &nx, &ny, &nz}) v->clear();
+    pebble.clear();
+    slot.clear();
+  }
+  void add(std::uint32_t i, std::int32_t history_slot, double delta, const Vec3& normal) {
+    pebble.push_back(i);
+    slot.push_back(history_slot);
+    overlap.push_back(delta);
+    nx.push_back(normal.x);
+    ny.push_back(normal.y);
+    nz.push_back(normal.z);
+  }
+  void size_results() {
+    for (auto* v : {&fx, &fy, &fz, &tx, &ty, &tz, &hx, &hy, &hz}) v->resize(size());
+  }
+};
+
+/// What the wall pass reads.
+struct WallInput {
+  const Vec3* velocity = nullptr;
+  const Vec3* angular_velocity = nullptr;
+  const double* radius = nullptr;
+  const double* mass = nullptr;
+  const Vec3* history = nullptr;  ///< the wall-contact history slots
+  const ContactLaw* law = nullptr;
+  double dt = 0.0;
+  bool uniform = false;  ///< all pebbles alike: these radius and mass
+  double uniform_radius = 0.0, uniform_mass = 0.0;
+};
+
 /// True when this CPU (and its operating system) runs the AVX-512 kernel.
 bool vector_pair_kernel_available();
 
-/// Evaluates pairs [first, last) (last - first <= PairBlock::capacity) into `out`; the caller
-/// stores out.h* into the history of out.pair[t] and adds the forces and torques.
+/// Evaluates pairs [first, last) (last - first <= PairBlock::capacity) into `out`
+/// (accumulate_pairs then adds the results and stores the histories).
 /// Only call when vector_pair_kernel_available().
 void evaluate_pair_block(const PairInput& in, std::uint32_t first, std::uint32_t last,
                          PairBlock& out);
+
+/// Adds the results of a block's touching pairs to the forces f and torques t of both pebbles,
+/// pair by pair in list order as the scalar loop does, and stores their updated histories.
+/// `uniform` as in PairInput.
+void accumulate_pairs(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t, Vec3* history);
+
+/// Evaluates the wall contacts of `out` into its results (the law of ContactLaw::evaluate with
+/// R* = R_i, m* = m_i; same numbers as DemSystem's scalar wall loop). Only call when
+/// vector_pair_kernel_available().
+void evaluate_wall_block(const WallInput& in, WallBlock& out);
 
 }  // namespace pebsim::dem
