@@ -258,7 +258,7 @@ void DemSystem::compute_forces(int moved, bool initialised) {
   const std::uint32_t* nbr = list_.partners().data();
   Vec3* hist = list_.history().data();
   const ContactLaw pl = pebble_law_;
-  PairInput input{x, v, w, rad, mass, list_.owners().data(), nbr, hist, &pl, dt};
+  PairInput input{x, v, w, rad, mass, n, list_.owners().data(), nbr, hist, &pl, dt};
   if (alike_) {
     // The pair formulas below with ri = rj and mi = mj, so the numbers are the same.
     const double r = rad[0], m = mass[0], rsum = r + r, msum = m + m;

@@ -109,6 +109,32 @@ PEBSIM_AVX512 inline V3 gather_vec3(const Vec3* base, __m256i i3) {
   return {gather(d, i3), gather(d + 1, i3), gather(d + 2, i3)};
 }
 
+// The owners of a vector of pairs (ascending, from the half list) mostly span a few consecutive
+// pebbles: then their Vec3 come from one contiguous load of eight pebbles and a permutation
+// instead of a gather. `base` + [first, first + 8) is read only below `n`.
+struct OwnerRun {
+  bool contiguous;
+  std::uint32_t first;
+  __m512i lane;  // owner - first, per lane
+};
+
+PEBSIM_AVX512 inline OwnerRun owner_run(const std::uint32_t* owners, unsigned count, __m256i i) {
+  const std::uint32_t lo = owners[0], hi = owners[count - 1];
+  OwnerRun r{hi - lo < 8, lo, _mm512_setzero_si512()};
+  if (r.contiguous)
+    r.lane = _mm512_cvtepu32_epi64(_mm256_sub_epi32(i, _mm256_set1_epi32(static_cast<int>(lo))));
+  return r;
+}
+
+PEBSIM_AVX512 inline V3 owner_vec3(const Vec3* base, std::size_t n, const OwnerRun& run,
+                                   __m256i i3) {
+  if (!run.contiguous) return gather_vec3(base, i3);
+  const std::size_t avail = n - run.first;
+  const V3 eight = load_vec3(base + run.first, avail < 8 ? static_cast<unsigned>(avail) : 8u);
+  return {_mm512_permutexvar_pd(run.lane, eight.x), _mm512_permutexvar_pd(run.lane, eight.y),
+          _mm512_permutexvar_pd(run.lane, eight.z)};
+}
+
 PEBSIM_AVX512 inline __m512d add(__m512d a, __m512d b) {
   return _mm512_add_pd(a, b);
 }
@@ -232,7 +258,9 @@ PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint3
     const __m256i j = _mm256_maskz_loadu_epi32(valid, in.partner + k);
     const __m256i i = _mm256_maskz_loadu_epi32(valid, in.owner + k);
     const __m256i i3 = _mm256_mullo_epi32(i, three), j3 = _mm256_mullo_epi32(j, three);
-    const V3 xi = gather_vec3(in.position, i3), xj = gather_vec3(in.position, j3);
+    const OwnerRun run = owner_run(in.owner + k, count, i);
+    const V3 xi = owner_vec3(in.position, in.pebbles, run, i3);
+    const V3 xj = gather_vec3(in.position, j3);
     const __m512d ri = Uniform ? _mm512_set1_pd(in.uniform_radius) : gather(in.radius, i);
     const __m512d rj = Uniform ? ri : gather(in.radius, j);
     const V3 d = sub(xi, xj);
@@ -281,8 +309,10 @@ PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint3
     const V3 nrm = scale(d, _mm512_div_pd(one, dist));  // from j to i
     const __m512d overlap = sub(rsum, dist);
     const __m512d ai = sub(ri, mul(half, overlap)), aj = sub(rj, mul(half, overlap));
-    const V3 vi = gather_vec3(in.velocity, i3), vj = gather_vec3(in.velocity, j3);
-    const V3 wi = gather_vec3(in.angular_velocity, i3);
+    const OwnerRun run = owner_run(out.owner + t, count, i);
+    const V3 vi = owner_vec3(in.velocity, in.pebbles, run, i3);
+    const V3 vj = gather_vec3(in.velocity, j3);
+    const V3 wi = owner_vec3(in.angular_velocity, in.pebbles, run, i3);
     const V3 wj = gather_vec3(in.angular_velocity, j3);
     const V3 vrel = sub(sub(vi, vj), cross(add(scale(wi, ai), scale(wj, aj)), nrm));
     const __m512d vn = dot(vrel, nrm);

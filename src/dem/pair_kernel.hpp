@@ -44,6 +44,7 @@ struct PairInput {
   const Vec3* angular_velocity = nullptr;
   const double* radius = nullptr;
   const double* mass = nullptr;
+  std::size_t pebbles = 0;                 ///< length of the pebble arrays
   const std::uint32_t* owner = nullptr;    ///< i of each pair
   const std::uint32_t* partner = nullptr;  ///< j of each pair
   Vec3* history = nullptr;                 ///< tangential history per pair, updated in place
