@@ -409,13 +409,11 @@ void DemSystem::compute_forces(int moved, bool initialised) {
   forces_valid_ = true;
 }
 
-void DemSystem::step() {
-  if (!forces_valid_) compute_forces();
+template <int half_kicks, bool drift>
+int DemSystem::kick() {
   const std::size_t n = particles_.size();
   const double dt = settings_.time_step, half = 0.5 * dt;
   auto& P = particles_;
-  // Half kick and drift; in the same pass, the displacement test of the neighbour list and the
-  // body forces the contacts are then added to.
   const std::vector<Vec3>& reference = list_.reference();
   const bool listed = reference.size() == n;
   const double limit2 = list_.rebuild_distance2();
@@ -423,21 +421,41 @@ void DemSystem::step() {
   int moved = 0;
 #pragma omp parallel for schedule(static) reduction(| : moved) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
-    P.velocity[i] += P.force[i] * (half * P.inv_mass[i]);
-    P.angular_velocity[i] += P.torque[i] * (half * P.inv_inertia[i]);
-    P.position[i] += P.velocity[i] * dt;
-    if (listed) moved |= norm2(P.position[i] - reference[i]) <= limit2 ? 0 : 1;  // NaN: moved
-    P.force[i] = g * P.mass[i] + P.external_force[i];
-    P.torque[i] = Vec3{};
+    const Vec3 f = P.force[i], t = P.torque[i];
+    const double cv = half * P.inv_mass[i], cw = half * P.inv_inertia[i];
+    Vec3 v = P.velocity[i], w = P.angular_velocity[i];
+    for (int k = 0; k < half_kicks; ++k) {
+      v += f * cv;
+      w += t * cw;
+    }
+    P.velocity[i] = v;
+    P.angular_velocity[i] = w;
+    if constexpr (drift) {
+      P.position[i] += P.velocity[i] * dt;
+      if (listed) moved |= norm2(P.position[i] - reference[i]) <= limit2 ? 0 : 1;  // NaN: moved
+      P.force[i] = g * P.mass[i] + P.external_force[i];
+      P.torque[i] = Vec3{};
+    }
   }
-  compute_forces(listed ? moved : -1, true);
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    P.velocity[i] += P.force[i] * (half * P.inv_mass[i]);
-    P.angular_velocity[i] += P.torque[i] * (half * P.inv_inertia[i]);
+  return listed ? moved : -1;
+}
+
+void DemSystem::run(std::int64_t n) {
+  if (n <= 0) return;
+  if (!forces_valid_) compute_forces();
+  // Velocity Verlet: half kick, drift, forces, half kick. Between two steps the closing half kick
+  // of one and the opening half kick and drift of the next share one pass over the pebbles (the
+  // same operations in the same order as two passes).
+  int moved = kick<1, true>();
+  for (std::int64_t k = 0; k < n; ++k) {
+    compute_forces(moved, true);
+    if (k + 1 < n)
+      moved = kick<2, true>();
+    else
+      kick<1, false>();
+    time_ += settings_.time_step;
+    ++steps_;
   }
-  time_ += dt;
-  ++steps_;
 }
 
 namespace {

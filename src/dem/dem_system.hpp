@@ -65,11 +65,9 @@ class DemSystem {
   DemSystem(geometry::Cavity cavity, DemSettings settings, ParticleSet particles = {});
 
   /// Advances one time step.
-  void step();
-  /// Advances n steps.
-  void run(std::int64_t n) {
-    for (std::int64_t k = 0; k < n; ++k) step();
-  }
+  void step() { run(1); }
+  /// Advances n steps (the same numbers as n calls of step(), in fewer passes over the pebbles).
+  void run(std::int64_t n);
   /// Appends pebbles (e.g. an insertion batch). Throws when one lies outside the cavity.
   void add(const ParticleSet& more);
 
@@ -113,6 +111,10 @@ class DemSystem {
   /// `moved`: whether some pebble moved past the list's skin (1), not (0), or unknown (-1);
   /// `initialised`: the caller already set force = gravity + external and torque = 0.
   void compute_forces(int moved = -1, bool initialised = false);
+  /// `half_kicks` half kicks of the velocities, then with `drift` the drift, the displacement test
+  /// of the neighbour list and the body forces; returns `moved` for compute_forces.
+  template <int half_kicks, bool drift>
+  int kick();
   /// Appends pebble i's wall contacts to `hits` (and keeps its history slots).
   void find_wall_hits(std::size_t i, WallBlock& hits);
   /// The scalar wall law: fills the results of `hits`.
