@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <utility>
 
 #include "core/binary_io.hpp"
@@ -280,6 +281,7 @@ void DemSystem::compute_forces(int moved, bool initialised) {
                              alike_ ? rad[0] : 0.0,
                              alike_ ? mass[0] : 0.0};
   bool too_many_partners = false;
+  const std::size_t prefetch_gap = list_.max_partner_gap() + 64;
 
 #pragma omp parallel num_threads(threads) reduction(|| : too_many_partners)
   {
@@ -288,6 +290,20 @@ void DemSystem::compute_forces(int moved, bool initialised) {
     Vec3* t = tid == 0 ? particles_.torque.data() : torque_buffer_.data() + (tid - 1) * n;
     Vec3 wall_sum{};
     WallBlock& hits = wall_blocks_[tid];
+    // The wall contacts of pebbles [i0, i1): found, evaluated back to back (independent contacts
+    // in a row overlap their square-root chains), then added.
+    auto add_walls = [&](std::size_t i0, std::size_t i1, bool vector, Vec3* f, Vec3* t,
+                         Vec3& wall_sum) {
+      hits.clear();
+      for (std::size_t i = i0; i < i1; ++i)
+        if (near_wall_[i]) find_wall_hits(i, hits);
+      if (hits.size() == 0) return;
+      if (vector)
+        evaluate_wall_block(wall_input, hits);
+      else
+        evaluate_wall_hits(hits);
+      add_wall_hits(hits, f, t, wall_sum);
+    };
     // Every loop of a step uses the same static partition (contiguous blocks), so each thread
     // keeps the same pebbles (and their cache lines) from kick to forces to kick.
     if (!initialised) {
@@ -315,8 +331,24 @@ void DemSystem::compute_forces(int moved, bool initialised) {
           ++i0;
           continue;
         }
+        // Pebbles become partners j before they become owners i: fetch their data into the
+        // cache one list gap ahead of the owners (the hardware prefetchers do not reach that far).
+        if (prefetch_gap > 0) {
+          const std::size_t p0 = std::min(n, i0 + prefetch_gap),
+                            p1 = std::min(n, i1 + prefetch_gap);
+          for (const Vec3* a :
+               {x, v, w, static_cast<const Vec3*>(f), static_cast<const Vec3*>(t)}) {
+            const char* b = reinterpret_cast<const char*>(a + p0);
+            const char* e = reinterpret_cast<const char*>(a + p1);
+            for (; b < e; b += 64) __builtin_prefetch(b);
+          }
+        }
         evaluate_pair_block(input, off[i0], off[i1], block);
         accumulate_pairs(block, input.uniform, f, t, hist);
+        // The block's pebbles get no more pair contributions (partners j > i come later in the
+        // list), so their walls come now, while their data is in the cache: the same order per
+        // pebble as all pairs first, then all walls.
+        add_walls(i0, i1, true, f, t, wall_sum);
         i0 = i1;
       }
     } else {
@@ -371,19 +403,10 @@ void DemSystem::compute_forces(int moved, bool initialised) {
         }
       }
     }
-    // Walls, in blocks of pebbles: contacts found, evaluated back to back (independent contacts in
-    // a row overlap their square-root chains), then added.
-    constexpr std::size_t wall_block_pebbles = 256;
-    for (std::size_t i0 = first; i0 < last; i0 += wall_block_pebbles) {
-      hits.clear();
-      for (std::size_t i = i0; i < std::min(last, i0 + wall_block_pebbles); ++i)
-        if (near_wall_[i]) find_wall_hits(i, hits);
-      if (hits.size() == 0) continue;
-      if (vector_kernel)
-        evaluate_wall_block(wall_input, hits);
-      else
-        evaluate_wall_hits(hits);
-      add_wall_hits(hits, f, t, wall_sum);
+    if (!vector_kernel) {
+      constexpr std::size_t wall_block_pebbles = 256;
+      for (std::size_t i0 = first; i0 < last; i0 += wall_block_pebbles)
+        add_walls(i0, std::min(last, i0 + wall_block_pebbles), false, f, t, wall_sum);
     }
     wall_force_buffer_[tid] = wall_sum;
     // Add the other threads' buffers in thread order (deterministic for a fixed thread count).

@@ -114,9 +114,13 @@ void NeighborList::fill(const std::vector<Vec3>& position, const std::vector<dou
 
 void NeighborList::set_owners() {
   owners_.resize(partners_.size());
-  for (std::size_t i = 0; i + 1 < offsets_.size(); ++i)
+  max_gap_ = 0;
+  for (std::size_t i = 0; i + 1 < offsets_.size(); ++i) {
     std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1],
               static_cast<std::uint32_t>(i));
+    if (offsets_[i + 1] > offsets_[i])  // partners sorted: the last is the farthest
+      max_gap_ = std::max<std::size_t>(max_gap_, partners_[offsets_[i + 1] - 1] - i);
+  }
 }
 
 void NeighborList::build(const std::vector<Vec3>& position, const std::vector<double>& radius) {

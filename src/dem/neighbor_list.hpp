@@ -41,6 +41,8 @@ class NeighborList {
   std::size_t pebble_count() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
   std::size_t pair_count() const { return partners_.size(); }
   std::int64_t builds() const { return builds_; }
+  /// Largest j - i over the listed pairs (i < j).
+  std::size_t max_partner_gap() const { return max_gap_; }
   /// Partners of i are partners()[offsets()[i] .. offsets()[i+1]).
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
   const std::vector<std::uint32_t>& partners() const { return partners_; }
@@ -76,6 +78,7 @@ class NeighborList {
   std::vector<Vec3> history_;
   std::vector<Vec3> reference_;
   std::int64_t builds_ = 0;
+  std::size_t max_gap_ = 0;
 };
 
 }  // namespace pebsim::dem

@@ -75,8 +75,9 @@ template <typename Emit>
 void Cavity::for_each_contact(const Vec3& p, double a, Emit&& emit) const {
   const double r = std::sqrt(p.x * p.x + p.y * p.y);
   if (r + a > side_.r_min()) {  // cheap reject: a sphere this close to the axis touches no wall
-    const double cx = r > 0.0 ? p.x / r : 1.0, cy = r > 0.0 ? p.y / r : 0.0;
     side_.for_each_contact(r, p.z, a, [&](const ProfileContact& c) {
+      // The radial direction, only for pebbles that touch the side.
+      const double cx = r > 0.0 ? p.x / r : 1.0, cy = r > 0.0 ? p.y / r : 0.0;
       emit(WallContact{c.feature, a - c.distance,
                        Vec3{c.normal_r * cx, c.normal_r * cy, c.normal_z}});
     });
