@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <utility>
 
 #include "core/binary_io.hpp"
@@ -343,6 +342,14 @@ void DemSystem::compute_forces(int moved, bool initialised) {
             for (; b < e; b += 64) __builtin_prefetch(b);
           }
         }
+        // The wall slots of the next block's pebbles near a wall (a sparse pattern the hardware
+        // does not follow).
+        for (std::size_t i = i1; i < std::min(last, i1 + (i1 - i0)); ++i)
+          if (near_wall_[i]) {
+            __builtin_prefetch(wall_feature_.data() + i * max_wall_contacts, 1);
+            __builtin_prefetch(wall_history_.data() + i * max_wall_contacts, 1);
+            __builtin_prefetch(wall_history_.data() + i * max_wall_contacts + 3, 1);
+          }
         evaluate_pair_block(input, off[i0], off[i1], block);
         accumulate_pairs(block, input.uniform, f, t, hist);
         // The block's pebbles get no more pair contributions (partners j > i come later in the
