@@ -314,7 +314,8 @@ void DemSystem::compute_forces(int moved, bool initialised) {
     }
     const auto [first, last] = static_block(n, threads, tid);
     // Both paths add the contributions in the same order: first every pair of the thread's
-    // pebbles in list order (to both pebbles of the pair), then every wall contact in pebble order.
+    // pebbles in list order (to both pebbles of the pair), then every wall contact in pebble order
+    // (the vector path adds a block's walls right after its pairs: per pebble the same order).
     if (vector_kernel) {
       // Blocks of whole pebbles with at most PairBlock::capacity listed pairs: the vector passes
       // evaluate the block's touching pairs, then the results are added pair by pair.
@@ -332,15 +333,11 @@ void DemSystem::compute_forces(int moved, bool initialised) {
         }
         // Pebbles become partners j before they become owners i: fetch their data into the
         // cache one list gap ahead of the owners (the hardware prefetchers do not reach that far).
-        if (prefetch_gap > 0) {
-          const std::size_t p0 = std::min(n, i0 + prefetch_gap),
-                            p1 = std::min(n, i1 + prefetch_gap);
-          for (const Vec3* a :
-               {x, v, w, static_cast<const Vec3*>(f), static_cast<const Vec3*>(t)}) {
-            const char* b = reinterpret_cast<const char*>(a + p0);
-            const char* e = reinterpret_cast<const char*>(a + p1);
-            for (; b < e; b += 64) __builtin_prefetch(b);
-          }
+        const std::size_t p0 = std::min(n, i0 + prefetch_gap), p1 = std::min(n, i1 + prefetch_gap);
+        for (const Vec3* a : {x, v, w, static_cast<const Vec3*>(f), static_cast<const Vec3*>(t)}) {
+          const char* b = reinterpret_cast<const char*>(a + p0);
+          const char* e = reinterpret_cast<const char*>(a + p1);
+          for (; b < e; b += 64) __builtin_prefetch(b);
         }
         // The wall slots of the next block's pebbles near a wall (a sparse pattern the hardware
         // does not follow).

@@ -37,19 +37,13 @@ struct V3 {
 };
 
 // Index vectors that turn eight Vec3 (three registers of interleaved x y z) into x, y and z
-// registers and back.
+// registers.
 alignas(64) constexpr std::int64_t de_x0[8] = {0, 3, 6, 9, 12, 15, 0, 0};
 alignas(64) constexpr std::int64_t de_x1[8] = {0, 1, 2, 3, 4, 5, 10, 13};
 alignas(64) constexpr std::int64_t de_y0[8] = {1, 4, 7, 10, 13, 0, 0, 0};
 alignas(64) constexpr std::int64_t de_y1[8] = {0, 1, 2, 3, 4, 8, 11, 14};
 alignas(64) constexpr std::int64_t de_z0[8] = {2, 5, 8, 11, 14, 0, 0, 0};
 alignas(64) constexpr std::int64_t de_z1[8] = {0, 1, 2, 3, 4, 9, 12, 15};
-alignas(64) constexpr std::int64_t in_a0[8] = {0, 8, 0, 1, 9, 0, 2, 10};
-alignas(64) constexpr std::int64_t in_a1[8] = {0, 1, 8, 3, 4, 9, 6, 7};
-alignas(64) constexpr std::int64_t in_b0[8] = {0, 3, 11, 0, 4, 12, 0, 5};
-alignas(64) constexpr std::int64_t in_b1[8] = {10, 1, 2, 11, 4, 5, 12, 7};
-alignas(64) constexpr std::int64_t in_c0[8] = {13, 0, 6, 14, 0, 7, 15, 0};
-alignas(64) constexpr std::int64_t in_c1[8] = {0, 13, 2, 3, 14, 5, 6, 15};
 
 PEBSIM_AVX512 inline __m512i index(const std::int64_t* p) {
   return _mm512_load_si512(p);
@@ -65,20 +59,6 @@ PEBSIM_AVX512 inline V3 load_vec3(const Vec3* p, unsigned count) {
   return {_mm512_permutex2var_pd(_mm512_permutex2var_pd(a, index(de_x0), b), index(de_x1), c),
           _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, index(de_y0), b), index(de_y1), c),
           _mm512_permutex2var_pd(_mm512_permutex2var_pd(a, index(de_z0), b), index(de_z1), c)};
-}
-
-PEBSIM_AVX512 inline void store_vec3(Vec3* p, unsigned count, const V3& v) {
-  double* d = &p->x;
-  const std::uint32_t bits = count >= 8 ? 0xFFFFFFu : (1u << (3 * count)) - 1u;
-  const __m512d a =
-      _mm512_permutex2var_pd(_mm512_permutex2var_pd(v.x, index(in_a0), v.y), index(in_a1), v.z);
-  const __m512d b =
-      _mm512_permutex2var_pd(_mm512_permutex2var_pd(v.x, index(in_b0), v.y), index(in_b1), v.z);
-  const __m512d c =
-      _mm512_permutex2var_pd(_mm512_permutex2var_pd(v.x, index(in_c0), v.y), index(in_c1), v.z);
-  _mm512_mask_storeu_pd(d, static_cast<__mmask8>(bits), a);
-  _mm512_mask_storeu_pd(d + 8, static_cast<__mmask8>(bits >> 8), b);
-  _mm512_mask_storeu_pd(d + 16, static_cast<__mmask8>(bits >> 16), c);
 }
 
 // Eight 3-vectors as padded [x y z 0] quadruples, two per register, at out[0 .. 32).
@@ -169,13 +149,6 @@ PEBSIM_AVX512 inline V3 select(__mmask8 m, const V3& yes, const V3& no) {
   return {_mm512_mask_blend_pd(m, no.x, yes.x), _mm512_mask_blend_pd(m, no.y, yes.y),
           _mm512_mask_blend_pd(m, no.z, yes.z)};
 }
-PEBSIM_AVX512 inline V3 keep(__mmask8 m, const V3& a) {
-  return {_mm512_maskz_mov_pd(m, a.x), _mm512_maskz_mov_pd(m, a.y), _mm512_maskz_mov_pd(m, a.z)};
-}
-
-}  // namespace
-
-namespace {
 
 // ContactLaw::evaluate, preceded by keep_in_tangent_plane, on eight contacts: the constants
 // broadcast once per block.
