@@ -445,11 +445,15 @@ int DemSystem::kick() {
   const bool listed = reference.size() == n;
   const double limit2 = list_.rebuild_distance2();
   const Vec3 g = settings_.gravity;
+  // Alike pebbles: one mass and inertia for all (element 0), so the pass streams less memory.
+  const std::size_t each = alike_ ? 0 : 1;
+  const double *mass = P.mass.data(), *inv_mass = P.inv_mass.data();
+  const double* inv_inertia = P.inv_inertia.data();
   int moved = 0;
 #pragma omp parallel for schedule(static) reduction(| : moved) if (n >= parallel_threshold)
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 f = P.force[i], t = P.torque[i];
-    const double cv = half * P.inv_mass[i], cw = half * P.inv_inertia[i];
+    const double cv = half * inv_mass[i * each], cw = half * inv_inertia[i * each];
     Vec3 v = P.velocity[i], w = P.angular_velocity[i];
     for (int k = 0; k < half_kicks; ++k) {
       v += f * cv;
@@ -460,7 +464,7 @@ int DemSystem::kick() {
     if constexpr (drift) {
       P.position[i] += P.velocity[i] * dt;
       if (listed) moved |= norm2(P.position[i] - reference[i]) <= limit2 ? 0 : 1;  // NaN: moved
-      P.force[i] = g * P.mass[i] + P.external_force[i];
+      P.force[i] = g * mass[i * each] + P.external_force[i];
       P.torque[i] = Vec3{};
     }
   }
