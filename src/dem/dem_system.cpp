@@ -320,6 +320,7 @@ void DemSystem::compute_forces(int moved, bool initialised) {
       // Blocks of whole pebbles with at most PairBlock::capacity listed pairs: the vector passes
       // evaluate the block's touching pairs, then the results are added pair by pair.
       PairBlock& block = pair_blocks_[tid];
+      static_assert(PairBlock::capacity >= max_partners, "a pebble's partners must fit a block");
       for (std::size_t i0 = first; i0 < last;) {
         std::size_t i1 = i0;
         while (i1 < last && off[i1 + 1] - off[i0] <= PairBlock::capacity) {
