@@ -24,7 +24,7 @@ namespace pebsim::dem {
 /// The touching pairs of one block and their results, in list order. Indices and separations are
 /// structure of arrays; the results are padded 3-vectors [x y z 0], ready for the accumulation.
 struct PairBlock {
-  static constexpr std::size_t capacity = 128;  ///< listed pairs per block (~23 KB of buffers)
+  static constexpr std::size_t capacity = 256;  ///< listed pairs per block (~45 KB of buffers)
   static constexpr std::size_t stride = capacity + 8;        // slack for whole-vector stores
   std::uint32_t touching = 0;                                ///< touching pairs in the block
   alignas(64) std::uint32_t pair[stride];                    ///< list index k of each touching pair
