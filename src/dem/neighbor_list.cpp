@@ -198,8 +198,9 @@ void NeighborList::read_state(std::istream& is) {
   binary::read(is, partners_);
   binary::read(is, history_);
   binary::read(is, reference_);
-  if (!offsets_.empty() && offsets_.back() != partners_.size())
-    fail("checkpoint is corrupt (neighbour list offsets and partners differ)");
+  if ((!offsets_.empty() && offsets_.back() != partners_.size()) ||
+      history_.size() != partners_.size())
+    fail("checkpoint is corrupt (neighbour list offsets, partners and histories differ)");
   set_owners();
 }
 
