@@ -185,23 +185,6 @@ void read_checkpoint(const fs::path& dir, dem::DemSystem& sys, coupling::Coupler
   cp.read_state(is);
 }
 
-/// Figures: tools/plot_coupled.py <dir>; a missing Python or matplotlib only warns.
-void draw_coupled_figures(const std::string& source_hint, const fs::path& dir) {
-  const std::string src = find_source_dir(source_hint, "/proc/self/exe");
-  const fs::path script = fs::path(src) / "tools" / "plot_coupled.py";
-  if (src.empty() || !fs::exists(script)) {
-    spdlog::warn("tools/plot_coupled.py not found: no figures drawn (the data files are complete)");
-    return;
-  }
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", script.string(), dir.string());
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0)
-    spdlog::warn(
-        "figure script failed (exit {}): is python3-matplotlib installed? Data files are "
-        "complete; rerun: {}",
-        rc, cmd);
-}
-
 }  // namespace
 
 std::string check_coupled_case(const io::CaseFile& file) {
@@ -482,7 +465,9 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
     summary["max_solid_minus_fluid_k"] = dts;
   }
   io::write_json((dir / "summary.json").string(), summary);
-  if (c.output.figures) draw_coupled_figures(options.source_dir, dir);
+  if (c.output.figures)
+    draw_figures(find_source_dir(options.source_dir, "/proc/self/exe"), dir.string(),
+                 "plot_coupled.py");
   if (status == "not_converged")
     fail(
         "the coupled steady state was not reached by dem.settle.max_time = {} s: kinetic energy "

@@ -16,41 +16,13 @@
 #include "io/field_writers.hpp"
 #include "io/flow_config.hpp"
 #include "io/pvd_series.hpp"
+#include "simulation/plots.hpp"
 
 namespace pebsim::simulation {
 
 namespace fs = std::filesystem;
 
 namespace {
-
-/// tools/plot_flow.py: next to the executable's folders, else the source tree of this file.
-fs::path find_plot_script() {
-  auto probe = [](const fs::path& dir) { return dir / "tools" / "plot_flow.py"; };
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec)
-    for (fs::path p = exe.parent_path(); !p.empty() && p != p.parent_path(); p = p.parent_path())
-      if (fs::exists(probe(p))) return probe(p);
-  const fs::path here = fs::path(__FILE__).parent_path().parent_path().parent_path();
-  if (fs::exists(probe(here))) return probe(here);
-  return {};
-}
-
-void draw_flow_figures(const fs::path& dir) {
-  const fs::path script = find_plot_script();
-  if (script.empty()) {
-    fmt::print(
-        stderr,
-        "warning: tools/plot_flow.py not found: no figures drawn (data files are complete)\n");
-    return;
-  }
-  const std::string cmd = fmt::format("/usr/bin/python3 '{}' '{}'", script.string(), dir.string());
-  if (std::system(cmd.c_str()) != 0)
-    fmt::print(stderr,
-               "warning: the figure script failed (is python3-matplotlib installed?); data "
-               "files are complete; rerun: {}\n",
-               cmd);
-}
 
 std::vector<double> initial_porosity(const io::FlowCase& c, const fluid::Grid& grid) {
   switch (c.porosity.model) {
@@ -139,7 +111,8 @@ int run_flow_case(const std::string& case_path, const std::string& output_dir, i
       }
     }
     write_outputs(tmp, c, solver, report, time, timer.seconds(), series.get(), frame);
-    if (c.output.figures) draw_flow_figures(tmp);
+    if (c.output.figures)
+      draw_figures(find_source_dir("", "/proc/self/exe"), tmp.string(), "plot_flow.py");
     const auto s = solver.summary();
     fs::remove_all(out);
     fs::rename(tmp, out);

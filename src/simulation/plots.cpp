@@ -19,13 +19,16 @@ std::string find_source_dir(const std::string& hint, const std::string& executab
 #ifdef PEBSIM_SOURCE_DIR
   if (ok(PEBSIM_SOURCE_DIR)) return PEBSIM_SOURCE_DIR;
 #endif
+  const fs::path tree = fs::path(__FILE__).parent_path().parent_path().parent_path();
+  if (ok(tree)) return tree.string();  // the source tree this file was built from
   return "";
 }
 
-void draw_figures(const std::string& source_dir, const std::string& output_dir) {
-  const fs::path script = fs::path(source_dir) / "tools" / "plot_results.py";
+void draw_figures(const std::string& source_dir, const std::string& output_dir,
+                  const std::string& script_name) {
+  const fs::path script = fs::path(source_dir) / "tools" / script_name;
   if (source_dir.empty() || !fs::exists(script)) {
-    spdlog::warn("tools/plot_results.py not found: no figures drawn (the data files are complete)");
+    spdlog::warn("tools/{} not found: no figures drawn (the data files are complete)", script_name);
     return;
   }
   const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + output_dir + "'";

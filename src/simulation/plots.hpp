@@ -4,12 +4,13 @@
 
 namespace pebsim::simulation {
 
-/// Runs `/usr/bin/python3 <source_dir>/tools/plot_results.py <output_dir>`; a missing Python or
-/// matplotlib only warns (the data files are the results, the figures a convenience).
-void draw_figures(const std::string& source_dir, const std::string& output_dir);
+/// Runs `/usr/bin/python3 <source_dir>/tools/<script_name> <output_dir>`; a missing script, Python
+/// or matplotlib only warns (the data files are the results, the figures a convenience).
+void draw_figures(const std::string& source_dir, const std::string& output_dir,
+                  const std::string& script_name = "plot_results.py");
 
 /// The project folder holding tools/: `hint` if it has tools/plot_results.py, else the
-/// folder above the executable's build folder, else the compile-time source folder.
+/// folder above the executable's build folder, else the source tree pebsim was built from.
 std::string find_source_dir(const std::string& hint, const std::string& executable_path);
 
 }  // namespace pebsim::simulation
