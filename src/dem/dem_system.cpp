@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "core/binary_io.hpp"
@@ -105,8 +106,14 @@ bool DemSystem::all_alike() const {
 }
 
 bool DemSystem::update_neighbors(int moved) {
-  const bool due = moved < 0 ? list_.needs_rebuild(particles_.position) : moved != 0;
+  bool due = moved != 0;
+  if (moved < 0) {
+    const double d2 = list_.max_displacement2(particles_.position);
+    due = !(d2 <= list_.rebuild_distance2());
+    if (!due) displacement_bound_ = std::sqrt(d2);
+  }
   if (!rebuild_every_step_ && !due) return false;
+  displacement_bound_ = 0.0;
   // Every rebuild: all pebbles finite and inside (a leak or a blow-up is an error, not a result).
   for (std::size_t i = 0; i < particles_.size(); ++i) {
     const Vec3& p = particles_.position[i];
@@ -234,11 +241,37 @@ std::pair<std::size_t, std::size_t> static_block(std::size_t n, int threads, int
 }  // namespace
 
 void DemSystem::compute_forces(int moved, bool initialised) {
+  sweep<0, false>(moved, initialised);
+}
+
+void DemSystem::find_foreign_ends(int threads) {
+  const std::size_t n = particles_.size();
+  const std::uint32_t* off = list_.offsets().data();
+  const std::uint32_t* nbr = list_.partners().data();
+  const std::size_t gap = list_.max_partner_gap();
+  foreign_end_.assign(threads, 0);
+  for (int q = 0; q < threads; ++q) {
+    const auto [first, last] = static_block(n, threads, q);
+    std::size_t end = last;
+    // Partners are sorted and j - i <= gap: only the last `gap` pebbles can reach past `last`.
+    for (std::size_t i = last - first > gap ? last - gap : first; i < last; ++i)
+      if (off[i + 1] > off[i]) end = std::max<std::size_t>(end, nbr[off[i + 1] - 1] + 1);
+    foreign_end_[q] = end;
+  }
+  foreign_key_ = {list_.builds(), threads, static_cast<std::int64_t>(n)};
+}
+
+template <int half_kicks, bool drift>
+double DemSystem::sweep(int moved, bool initialised) {
   if (update_neighbors(moved) || !forces_valid_) alike_ = all_alike();
   const std::size_t n = particles_.size();
   const int threads = n >= parallel_threshold ? omp_get_max_threads() : 1;
-  // Thread 0 accumulates straight into the pebbles' force and torque, the others into buffers
-  // that stay zero between steps (the reduction clears what it consumed).
+  if (foreign_key_ !=
+      std::array<std::int64_t, 3>{list_.builds(), threads, static_cast<std::int64_t>(n)})
+    find_foreign_ends(threads);
+  // Each thread adds straight into its own pebbles' force and torque; a pair's contribution to a
+  // later thread's pebble goes to the thread's buffer, which stays zero between steps (the
+  // reduction clears what it consumed).
   if (force_buffer_.size() != n * (threads - 1)) {
     force_buffer_.assign(n * (threads - 1), Vec3{});
     torque_buffer_.assign(n * (threads - 1), Vec3{});
@@ -258,7 +291,19 @@ void DemSystem::compute_forces(int moved, bool initialised) {
   const std::uint32_t* nbr = list_.partners().data();
   Vec3* hist = list_.history().data();
   const ContactLaw pl = pebble_law_;
-  PairInput input{x, v, w, rad, mass, n, list_.owners().data(), nbr, hist, &pl, dt};
+  PairInput input{x,
+                  v,
+                  w,
+                  rad,
+                  mass,
+                  n,
+                  off,
+                  nbr,
+                  hist,
+                  &pl,
+                  dt,
+                  particles_.force.data(),
+                  particles_.torque.data()};
   if (alike_) {
     // The pair formulas below with ri = rj and mi = mj, so the numbers are the same.
     const double r = rad[0], m = mass[0], rsum = r + r, msum = m + m;
@@ -280,19 +325,29 @@ void DemSystem::compute_forces(int moved, bool initialised) {
                              alike_ ? rad[0] : 0.0,
                              alike_ ? mass[0] : 0.0};
   bool too_many_partners = false;
+  double vmax2 = 0.0;
   const std::size_t prefetch_gap = list_.max_partner_gap() + 64;
 
-#pragma omp parallel num_threads(threads) reduction(|| : too_many_partners)
+#pragma omp parallel num_threads(threads) reduction(|| : too_many_partners) reduction(max : vmax2)
   {
     const int tid = omp_get_thread_num();
-    Vec3* f = tid == 0 ? particles_.force.data() : force_buffer_.data() + (tid - 1) * n;
-    Vec3* t = tid == 0 ? particles_.torque.data() : torque_buffer_.data() + (tid - 1) * n;
+    // Every pass of a step uses the same static partition (contiguous blocks), so each thread
+    // keeps the same pebbles (and their cache lines) from forces to kick to forces.
+    const auto [first, last] = static_block(n, threads, tid);
+    Vec3* f = particles_.force.data();
+    Vec3* t = particles_.torque.data();
+    Vec3* fb = tid + 1 < threads ? force_buffer_.data() + tid * n : nullptr;
+    Vec3* tb = tid + 1 < threads ? torque_buffer_.data() + tid * n : nullptr;
+    // This thread's first pebbles up to `deferred_end` are partners of earlier threads' pebbles:
+    // they are complete, and may move, only once those threads are done.
+    std::size_t deferred_end = first;
+    for (int q = 0; q < tid; ++q) deferred_end = std::max(deferred_end, foreign_end_[q]);
+    deferred_end = std::min(deferred_end, last);
     Vec3 wall_sum{};
     WallBlock& hits = wall_blocks_[tid];
     // The wall contacts of pebbles [i0, i1): found, evaluated back to back (independent contacts
     // in a row overlap their square-root chains), then added.
-    auto add_walls = [&](std::size_t i0, std::size_t i1, bool vector, Vec3* f, Vec3* t,
-                         Vec3& wall_sum) {
+    auto add_walls = [&](std::size_t i0, std::size_t i1, bool vector) {
       hits.clear();
       for (std::size_t i = i0; i < i1; ++i)
         if (near_wall_[i]) find_wall_hits(i, hits);
@@ -303,23 +358,25 @@ void DemSystem::compute_forces(int moved, bool initialised) {
         evaluate_wall_hits(hits);
       add_wall_hits(hits, f, t, wall_sum);
     };
-    // Every loop of a step uses the same static partition (contiguous blocks), so each thread
-    // keeps the same pebbles (and their cache lines) from kick to forces to kick.
-    if (!initialised) {
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i) {
-        particles_.force[i] = settings_.gravity * mass[i] + particles_.external_force[i];
-        particles_.torque[i] = Vec3{};
+    // Pebbles [i0, i1) after their pairs and walls: no later contribution of this step reaches
+    // them (a pair (i, j) is listed under i < j), so they are kicked (and drifted) now, while their
+    // data is in the cache.
+    auto kick_done = [&](std::size_t i0, std::size_t i1) {
+      if constexpr (half_kicks > 0)
+        vmax2 = std::max(vmax2, kick_pebbles<half_kicks, drift>(std::max(i0, deferred_end), i1));
+    };
+    if (!initialised)  // nobody else adds into this thread's pebbles in place
+      for (std::size_t i = first; i < last; ++i) {
+        f[i] = settings_.gravity * mass[i] + particles_.external_force[i];
+        t[i] = Vec3{};
       }
-    }
-    const auto [first, last] = static_block(n, threads, tid);
-    // Both paths add the contributions in the same order: first every pair of the thread's
-    // pebbles in list order (to both pebbles of the pair), then every wall contact in pebble order
-    // (the vector path adds a block's walls right after its pairs: per pebble the same order).
+    // Both paths add the contributions in the same order: per pebble every pair in list order
+    // (a pair adds to both its pebbles), then its walls, then what earlier threads added.
     if (vector_kernel) {
       // Blocks of whole pebbles with at most PairBlock::capacity listed pairs: the vector passes
       // evaluate the block's touching pairs, then the results are added pair by pair.
       PairBlock& block = pair_blocks_[tid];
+      PairInput block_input = input;  // with this thread's prefetch range
       static_assert(PairBlock::capacity >= max_partners, "a pebble's partners must fit a block");
       for (std::size_t i0 = first; i0 < last;) {
         std::size_t i1 = i0;
@@ -332,14 +389,11 @@ void DemSystem::compute_forces(int moved, bool initialised) {
           ++i0;
           continue;
         }
-        // Pebbles become partners j before they become owners i: fetch their data into the
-        // cache one list gap ahead of the owners (the hardware prefetchers do not reach that far).
-        const std::size_t p0 = std::min(n, i0 + prefetch_gap), p1 = std::min(n, i1 + prefetch_gap);
-        for (const Vec3* a : {x, v, w, static_cast<const Vec3*>(f), static_cast<const Vec3*>(t)}) {
-          const char* b = reinterpret_cast<const char*>(a + p0);
-          const char* e = reinterpret_cast<const char*>(a + p1);
-          for (; b < e; b += 64) __builtin_prefetch(b);
-        }
+        // Pebbles become partners j before they become owners i: the kernel fetches their data
+        // into the cache one list gap ahead of the owners (the hardware prefetchers do not reach
+        // that far), spread over its loop (a burst of misses would stall it).
+        block_input.prefetch_first = std::min(n, i0 + prefetch_gap);
+        block_input.prefetch_last = std::min(n, i1 + prefetch_gap);
         // The wall slots of the next block's pebbles near a wall (a sparse pattern the hardware
         // does not follow).
         for (std::size_t i = i1; i < std::min(last, i1 + (i1 - i0)); ++i)
@@ -348,83 +402,87 @@ void DemSystem::compute_forces(int moved, bool initialised) {
             __builtin_prefetch(wall_history_.data() + i * max_wall_contacts, 1);
             __builtin_prefetch(wall_history_.data() + i * max_wall_contacts + 3, 1);
           }
-        evaluate_pair_block(input, off[i0], off[i1], block);
-        accumulate_pairs(block, input.uniform, f, t, hist);
-        // The block's pebbles get no more pair contributions (partners j > i come later in the
-        // list), so their walls come now, while their data is in the cache: the same order per
-        // pebble as all pairs first, then all walls.
-        add_walls(i0, i1, true, f, t, wall_sum);
+        evaluate_pair_block(block_input, i0, i1, block);
+        accumulate_pairs(block, input.uniform, f, t, last, fb, tb, hist);
+        add_walls(i0, i1, true);
+        kick_done(i0, i1);
         i0 = i1;
       }
     } else {
-      for (std::size_t i = first; i < last; ++i) {
-        const Vec3 xi = x[i], vi = v[i], wi = w[i];
-        const double ri = rad[i], mi = mass[i];
-        // Pass 1, branch-free: which list partners touch i (about two in three in a dense bed).
-        std::uint32_t touching[max_partners];
-        std::uint32_t count = 0;
-        const std::uint32_t begin = off[i], end = off[i + 1];
-        for (std::uint32_t k = begin; k < end && count < max_partners; ++k) {
-          const std::uint32_t j = nbr[k];
-          const double rsum = ri + rad[j];
-          touching[count] = k;
-          count += norm2(xi - x[j]) < rsum * rsum ? 1u : 0u;
-        }
-        if (end - begin > max_partners) too_many_partners = true;  // reported after the loop
-        // Pass 2: the contact law on the touching pairs only; others lose their history.
-        std::uint32_t next_touching = 0;
-        for (std::uint32_t k = begin; k < end; ++k) {
-          if (next_touching >= count || touching[next_touching] != k) {
-            hist[k] = Vec3{};
-            continue;
+      constexpr std::size_t block_pebbles = 64;
+      for (std::size_t i0 = first; i0 < last; i0 += block_pebbles) {
+        const std::size_t i1 = std::min(last, i0 + block_pebbles);
+        for (std::size_t i = i0; i < i1; ++i) {
+          const Vec3 xi = x[i], vi = v[i], wi = w[i];
+          const double ri = rad[i], mi = mass[i];
+          // Pass 1, branch-free: which list partners touch i (about two in three in a dense bed).
+          std::uint32_t touching[max_partners];
+          std::uint32_t count = 0;
+          const std::uint32_t begin = off[i], end = off[i + 1];
+          for (std::uint32_t k = begin; k < end && count < max_partners; ++k) {
+            const std::uint32_t j = nbr[k];
+            const double rsum = ri + rad[j];
+            touching[count] = k;
+            count += norm2(xi - x[j]) < rsum * rsum ? 1u : 0u;
           }
-          ++next_touching;
-          const std::uint32_t j = nbr[k];
-          const Vec3 d = xi - x[j];
-          const double dist2 = norm2(d);
-          const double rsum = ri + rad[j];
-          const double dist = std::sqrt(dist2);
-          const Vec3 nrm = d * (1.0 / dist);  // from j to i
-          const double overlap = rsum - dist;
-          const double ai = ri - 0.5 * overlap, aj = rad[j] - 0.5 * overlap;
-          const Vec3 vrel = vi - v[j] - cross(wi * ai + w[j] * aj, nrm);
-          const double vn = dot(vrel, nrm);
-          const Vec3 vt = vrel - nrm * vn;
-          Vec3& h = hist[k];
-          keep_in_tangent_plane(h, nrm);
-          // R* = ri rj / (ri + rj), m* = mi mj / (mi + mj), with one division.
-          const double msum = mi + mass[j];
-          const double inv = 1.0 / (rsum * msum);
-          const double reff = ri * rad[j] * msum * inv;
-          const double meff = mi * mass[j] * rsum * inv;
-          Vec3 ft;
-          const double fn = pl.evaluate(reff, meff, overlap, vn, vt, dt, h, ft);
-          const Vec3 fpair = nrm * fn + ft;
-          const Vec3 tq = cross(nrm, ft);  // torque on i is -ai n x F_t, on j -aj n x F_t
-          f[i] += fpair;
-          t[i] -= tq * ai;
-          f[j] -= fpair;
-          t[j] -= tq * aj;
+          if (end - begin > max_partners) too_many_partners = true;  // reported after the loop
+          // Pass 2: the contact law on the touching pairs only; others lose their history.
+          std::uint32_t next_touching = 0;
+          for (std::uint32_t k = begin; k < end; ++k) {
+            if (next_touching >= count || touching[next_touching] != k) {
+              hist[k] = Vec3{};
+              continue;
+            }
+            ++next_touching;
+            const std::uint32_t j = nbr[k];
+            const Vec3 d = xi - x[j];
+            const double dist2 = norm2(d);
+            const double rsum = ri + rad[j];
+            const double dist = std::sqrt(dist2);
+            const Vec3 nrm = d * (1.0 / dist);  // from j to i
+            const double overlap = rsum - dist;
+            const double ai = ri - 0.5 * overlap, aj = rad[j] - 0.5 * overlap;
+            const Vec3 vrel = vi - v[j] - cross(wi * ai + w[j] * aj, nrm);
+            const double vn = dot(vrel, nrm);
+            const Vec3 vt = vrel - nrm * vn;
+            Vec3& h = hist[k];
+            keep_in_tangent_plane(h, nrm);
+            // R* = ri rj / (ri + rj), m* = mi mj / (mi + mj), with one division.
+            const double msum = mi + mass[j];
+            const double inv = 1.0 / (rsum * msum);
+            const double reff = ri * rad[j] * msum * inv;
+            const double meff = mi * mass[j] * rsum * inv;
+            Vec3 ft;
+            const double fn = pl.evaluate(reff, meff, overlap, vn, vt, dt, h, ft);
+            const Vec3 fpair = nrm * fn + ft;
+            const Vec3 tq = cross(nrm, ft);  // torque on i is -ai n x F_t, on j -aj n x F_t
+            f[i] += fpair;
+            t[i] -= tq * ai;
+            Vec3* fj = j < last ? f : fb;  // a later thread's pebble: into the buffer
+            Vec3* tj = j < last ? t : tb;
+            fj[j] -= fpair;
+            tj[j] -= tq * aj;
+          }
         }
+        add_walls(i0, i1, false);
+        kick_done(i0, i1);
       }
     }
-    if (!vector_kernel) {
-      constexpr std::size_t wall_block_pebbles = 256;
-      for (std::size_t i0 = first; i0 < last; i0 += wall_block_pebbles)
-        add_walls(i0, std::min(last, i0 + wall_block_pebbles), false, f, t, wall_sum);
-    }
     wall_force_buffer_[tid] = wall_sum;
-    // Add the other threads' buffers in thread order (deterministic for a fixed thread count).
     if (threads > 1) {
+      // The deferred pebbles: add what earlier threads contributed, in thread order
+      // (deterministic for a fixed thread count), and clear their buffers; then kick them.
 #pragma omp barrier
-#pragma omp for schedule(static)
-      for (std::size_t i = 0; i < n; ++i)
-        for (int q = 0; q < threads - 1; ++q) {
-          particles_.force[i] += force_buffer_[q * n + i];
-          particles_.torque[i] += torque_buffer_[q * n + i];
-          force_buffer_[q * n + i] = Vec3{};
-          torque_buffer_[q * n + i] = Vec3{};
-        }
+      for (std::size_t i = first; i < deferred_end; ++i)
+        for (int q = 0; q < tid; ++q)
+          if (i < foreign_end_[q]) {
+            f[i] += force_buffer_[q * n + i];
+            t[i] += torque_buffer_[q * n + i];
+            force_buffer_[q * n + i] = Vec3{};
+            torque_buffer_[q * n + i] = Vec3{};
+          }
+      if constexpr (half_kicks > 0)
+        vmax2 = std::max(vmax2, kick_pebbles<half_kicks, drift>(first, deferred_end));
     }
   }
   if (too_many_partners)
@@ -435,24 +493,22 @@ void DemSystem::compute_forces(int moved, bool initialised) {
   wall_force_ = Vec3{};
   for (const Vec3& w : wall_force_buffer_) wall_force_ += w;
   forces_valid_ = true;
+  return vmax2;
 }
 
 template <int half_kicks, bool drift>
-int DemSystem::kick() {
-  const std::size_t n = particles_.size();
+double DemSystem::kick_pebbles(std::size_t first, std::size_t last) {
   const double dt = settings_.time_step, half = 0.5 * dt;
   auto& P = particles_;
-  const std::vector<Vec3>& reference = list_.reference();
-  const bool listed = reference.size() == n;
-  const double limit2 = list_.rebuild_distance2();
   const Vec3 g = settings_.gravity;
   // Alike pebbles: one mass and inertia for all (element 0), so the pass streams less memory.
   const std::size_t each = alike_ ? 0 : 1;
   const double *mass = P.mass.data(), *inv_mass = P.inv_mass.data();
   const double* inv_inertia = P.inv_inertia.data();
-  int moved = 0;
-#pragma omp parallel for schedule(static) reduction(| : moved) if (n >= parallel_threshold)
-  for (std::size_t i = 0; i < n; ++i) {
+  const bool external = has_external_;
+  double vmax2 = 0.0;
+  int bad = 0;
+  for (std::size_t i = first; i < last; ++i) {
     const Vec3 f = P.force[i], t = P.torque[i];
     const double cv = half * inv_mass[i * each], cw = half * inv_inertia[i * each];
     Vec3 v = P.velocity[i], w = P.angular_velocity[i];
@@ -463,28 +519,56 @@ int DemSystem::kick() {
     P.velocity[i] = v;
     P.angular_velocity[i] = w;
     if constexpr (drift) {
-      P.position[i] += P.velocity[i] * dt;
-      if (listed) moved |= norm2(P.position[i] - reference[i]) <= limit2 ? 0 : 1;  // NaN: moved
-      P.force[i] = g * mass[i * each] + P.external_force[i];
+      P.position[i] += v * dt;
+      const double v2 = norm2(v);
+      vmax2 = std::max(vmax2, v2);
+      bad |= std::isnan(v2) ? 1 : 0;  // std::max drops NaN
+      const Vec3 weight = g * mass[i * each];
+      P.force[i] = external ? weight + P.external_force[i] : weight;
       P.torque[i] = Vec3{};
     }
   }
-  return listed ? moved : -1;
+  return bad ? std::numeric_limits<double>::infinity() : vmax2;
+}
+
+template <int half_kicks, bool drift>
+double DemSystem::kick() {
+  const std::size_t n = particles_.size();
+  const int threads = n >= parallel_threshold ? omp_get_max_threads() : 1;
+  double vmax2 = 0.0;
+#pragma omp parallel num_threads(threads) reduction(max : vmax2)
+  {
+    const auto [first, last] = static_block(n, threads, omp_get_thread_num());
+    vmax2 = std::max(vmax2, kick_pebbles<half_kicks, drift>(first, last));
+  }
+  return vmax2;
+}
+
+int DemSystem::advance_displacement_bound(double vmax2) {
+  // This step's drift moved no pebble farther than sqrt(vmax2) dt. Only when the sum of these
+  // since the last check nears skin/2 are the displacements themselves checked (update_neighbors),
+  // so the list is rebuilt at the same steps as by checking every step (the 1 % margin covers
+  // rounding), without streaming the reference positions every step.
+  displacement_bound_ += std::sqrt(vmax2) * settings_.time_step;
+  return displacement_bound_ < 0.99 * std::sqrt(list_.rebuild_distance2()) ? 0 : -1;
 }
 
 void DemSystem::run(std::int64_t n) {
   if (n <= 0) return;
   if (!forces_valid_) compute_forces();
-  // Velocity Verlet: half kick, drift, forces, half kick. Between two steps the closing half kick
-  // of one and the opening half kick and drift of the next share one pass over the pebbles (the
-  // same operations in the same order as two passes).
-  int moved = kick<1, true>();
+  // Velocity Verlet: half kick, drift, forces, half kick. The closing half kick of one step and
+  // the opening half kick and drift of the next are one kick (the same operations in the same
+  // order as two), made per block of pebbles inside the force sweep, as soon as the block's forces
+  // are complete.
+  // External forces are set between calls (the coupling's fluid force): skip them when all zero.
+  has_external_ = std::any_of(particles_.external_force.begin(), particles_.external_force.end(),
+                              [](const Vec3& e) { return e != Vec3{}; });
+  int moved = advance_displacement_bound(kick<1, true>());
   for (std::int64_t k = 0; k < n; ++k) {
-    compute_forces(moved, true);
     if (k + 1 < n)
-      moved = kick<2, true>();
+      moved = advance_displacement_bound(sweep<2, true>(moved, true));
     else
-      kick<1, false>();
+      sweep<1, false>(moved, true);
     time_ += settings_.time_step;
     ++steps_;
   }
@@ -557,6 +641,9 @@ void DemSystem::read_state(std::istream& is) {
   list_.read_state(is);
   find_wall_candidates();
   forces_valid_ = valid != 0;
+  foreign_key_ = {-1, 0, 0};
+  displacement_bound_ =
+      std::numeric_limits<double>::infinity();  // a new list, perhaps with the same build count
 }
 
 Energy DemSystem::energy() const {

@@ -4,8 +4,10 @@
 /// One step: half kick, drift -> (rebuild the neighbour list if needed) -> forces (pairs, walls,
 /// gravity, external) -> half kick. Forces are accumulated per thread and reduced in a fixed order,
 /// so results are identical run to run for a fixed thread count.
+#include <array>
 #include <cstdint>
 #include <istream>
+#include <limits>
 #include <ostream>
 #include <vector>
 
@@ -74,7 +76,10 @@ class DemSystem {
   const ParticleSet& particles() const { return particles_; }
   /// Mutable access for body forces and test set-ups; call invalidate() after moving pebbles.
   ParticleSet& particles() { return particles_; }
-  void invalidate() { forces_valid_ = false; }
+  void invalidate() {
+    forces_valid_ = false;
+    displacement_bound_ = std::numeric_limits<double>::infinity();
+  }
 
   const geometry::Cavity& cavity() const { return cavity_; }
   const DemSettings& settings() const { return settings_; }
@@ -111,10 +116,22 @@ class DemSystem {
   /// `moved`: whether some pebble moved past the list's skin (1), not (0), or unknown (-1);
   /// `initialised`: the caller already set force = gravity + external and torque = 0.
   void compute_forces(int moved = -1, bool initialised = false);
-  /// `half_kicks` half kicks of the velocities, then with `drift` the drift, the displacement test
-  /// of the neighbour list and the body forces; returns `moved` for compute_forces.
+  /// compute_forces, and per block of pebbles, as soon as the block's forces are complete, the
+  /// kick of kick_pebbles (none when half_kicks = 0); returns the largest v^2 of the kicks.
   template <int half_kicks, bool drift>
-  int kick();
+  double sweep(int moved, bool initialised);
+  /// `half_kicks` half kicks of the velocities of pebbles [first, last), then with `drift` the
+  /// drift and the body forces; returns the largest v^2 of the drift (infinite on NaN).
+  template <int half_kicks, bool drift>
+  double kick_pebbles(std::size_t first, std::size_t last);
+  /// kick_pebbles over all pebbles.
+  template <int half_kicks, bool drift>
+  double kick();
+  /// Adds a drift with largest speed^2 `vmax2` to displacement_bound_; returns `moved` for
+  /// compute_forces: 0 when no pebble can have moved past the skin, -1 when it must be checked.
+  int advance_displacement_bound(double vmax2);
+  /// foreign_end_ for the current list and `threads`.
+  void find_foreign_ends(int threads);
   /// Appends pebble i's wall contacts to `hits` (and keeps its history slots).
   void find_wall_hits(std::size_t i, WallBlock& hits);
   /// The scalar wall law: fills the results of `hits`.
@@ -139,14 +156,21 @@ class DemSystem {
   std::vector<int> wall_feature_;        // max_wall_contacts slots per pebble, -1 = free
   std::vector<Vec3> wall_history_;       // tangential history per slot
   std::vector<std::uint8_t> near_wall_;  // within radius + skin of a wall at the last list build
-  std::vector<Vec3> force_buffer_, torque_buffer_;  // per thread
-  std::vector<Vec3> wall_force_buffer_;             // per thread
-  std::vector<PairBlock> pair_blocks_;              // per thread, for the vector kernel
-  std::vector<WallBlock> wall_blocks_;              // per thread
+  std::vector<Vec3> force_buffer_, torque_buffer_;  // per thread but the last: to later threads
+  // Per thread: one past the farthest partner of its pebbles (at least its own end); the pebbles
+  // of later threads below it get contributions from it. Valid for the key {builds, threads, n}.
+  std::vector<std::size_t> foreign_end_;
+  std::array<std::int64_t, 3> foreign_key_{-1, 0, 0};
+  std::vector<Vec3> wall_force_buffer_;  // per thread
+  std::vector<PairBlock> pair_blocks_;   // per thread, for the vector kernel
+  std::vector<WallBlock> wall_blocks_;   // per thread
   Vec3 wall_force_;
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   bool forces_valid_ = false;
+  bool has_external_ = true;  // some external force is nonzero (set by run())
+  // No pebble moved farther than this since the last list build [m] (infinite: unknown).
+  double displacement_bound_ = std::numeric_limits<double>::infinity();
   bool alike_ = false;  // all_alike(), refreshed at every list build and invalidate()
   bool rebuild_every_step_ = false;
 };

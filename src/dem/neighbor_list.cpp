@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 #include "core/binary_io.hpp"
@@ -9,15 +10,22 @@
 
 namespace pebsim::dem {
 
-bool NeighborList::needs_rebuild(const std::vector<Vec3>& position) const {
-  if (reference_.size() != position.size()) return true;
-  const double limit2 = rebuild_distance2();
+double NeighborList::max_displacement2(const std::vector<Vec3>& position) const {
+  constexpr double unknown = std::numeric_limits<double>::infinity();
+  if (reference_.size() != position.size()) return unknown;
   const std::size_t n = position.size();
-  int moved = 0;
-#pragma omp parallel for schedule(static) reduction(| : moved) if (n >= parallel_threshold)
-  for (std::size_t i = 0; i < n; ++i)
-    moved |= norm2(position[i] - reference_[i]) <= limit2 ? 0 : 1;  // NaN counts as moved
-  return moved != 0;
+  double d2max = 0.0;
+  int bad = 0;
+#pragma omp parallel for schedule(static) reduction(max      \
+                                                    : d2max) \
+    reduction(|                                              \
+              : bad) if (n >= parallel_threshold)
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d2 = norm2(position[i] - reference_[i]);
+    d2max = std::max(d2max, d2);
+    bad |= std::isnan(d2) ? 1 : 0;  // std::max drops NaN: a NaN position counts as moved
+  }
+  return bad ? unknown : d2max;
 }
 
 int NeighborList::cell_of(const Vec3& p) const {
@@ -107,17 +115,14 @@ void NeighborList::fill(const std::vector<Vec3>& position, const std::vector<dou
     visit(i, [&](std::uint32_t j) { partners_[at++] = j; });
     std::sort(partners_.begin() + offsets_[i], partners_.begin() + offsets_[i + 1]);
   }
-  set_owners();
+  find_max_gap();
   reference_ = position;
   ++builds_;
 }
 
-void NeighborList::set_owners() {
-  owners_.resize(partners_.size());
+void NeighborList::find_max_gap() {
   max_gap_ = 0;
   for (std::size_t i = 0; i + 1 < offsets_.size(); ++i) {
-    std::fill(owners_.begin() + offsets_[i], owners_.begin() + offsets_[i + 1],
-              static_cast<std::uint32_t>(i));
     if (offsets_[i + 1] > offsets_[i])  // partners sorted: the last is the farthest
       max_gap_ = std::max<std::size_t>(max_gap_, partners_[offsets_[i + 1] - 1] - i);
   }
@@ -201,12 +206,12 @@ void NeighborList::read_state(std::istream& is) {
   if ((!offsets_.empty() && offsets_.back() != partners_.size()) ||
       history_.size() != partners_.size())
     fail("checkpoint is corrupt (neighbour list offsets, partners and histories differ)");
-  set_owners();
+  find_max_gap();
 }
 
 std::size_t NeighborList::memory_bytes() const {
   return (cell_start_.capacity() + cell_items_.capacity() + offsets_.capacity() +
-          partners_.capacity() + owners_.capacity()) *
+          partners_.capacity()) *
              sizeof(std::uint32_t) +
          (history_.capacity() + reference_.capacity()) * sizeof(Vec3);
 }

@@ -26,8 +26,13 @@ class NeighborList {
       : skin_(skin), box_min_(box_min), box_max_(box_max) {}
 
   double skin() const { return skin_; }
+  /// Largest squared displacement of a pebble since the last build; infinite when never built
+  /// for these pebbles or a position is NaN.
+  double max_displacement2(const std::vector<Vec3>& position) const;
   /// True when some position moved more than skin/2 since the last build (or never built).
-  bool needs_rebuild(const std::vector<Vec3>& position) const;
+  bool needs_rebuild(const std::vector<Vec3>& position) const {
+    return !(max_displacement2(position) <= rebuild_distance2());
+  }
   /// Positions at the last build, and the squared displacement beyond which a rebuild is due
   /// (for callers that test displacements in their own loop).
   const std::vector<Vec3>& reference() const { return reference_; }
@@ -46,8 +51,6 @@ class NeighborList {
   /// Partners of i are partners()[offsets()[i] .. offsets()[i+1]).
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
   const std::vector<std::uint32_t>& partners() const { return partners_; }
-  /// The pebble i each pair is listed under, aligned with partners().
-  const std::vector<std::uint32_t>& owners() const { return owners_; }
   /// Tangential displacement history per pair, aligned with partners().
   std::vector<Vec3>& history() { return history_; }
   const std::vector<Vec3>& history() const { return history_; }
@@ -64,7 +67,7 @@ class NeighborList {
  private:
   void bin(const std::vector<Vec3>& position, double cell_size);
   void fill(const std::vector<Vec3>& position, const std::vector<double>& radius);
-  void set_owners();
+  void find_max_gap();
   int cell_of(const Vec3& p) const;
 
   double skin_;
@@ -74,7 +77,7 @@ class NeighborList {
   int nx_ = 0, ny_ = 0, nz_ = 0;
   std::vector<std::uint32_t> cell_start_, cell_items_;
   // list
-  std::vector<std::uint32_t> offsets_, partners_, owners_;
+  std::vector<std::uint32_t> offsets_, partners_;
   std::vector<Vec3> history_;
   std::vector<Vec3> reference_;
   std::int64_t builds_ = 0;

@@ -16,9 +16,9 @@ namespace pebsim::dem {
 bool vector_pair_kernel_available() {
   return false;
 }
-void evaluate_pair_block(const PairInput&, std::uint32_t, std::uint32_t, PairBlock&) {}
+void evaluate_pair_block(const PairInput&, std::size_t, std::size_t, PairBlock&) {}
 void evaluate_wall_block(const WallInput&, WallBlock&) {}
-void accumulate_pairs(const PairBlock&, bool, Vec3*, Vec3*, Vec3*) {}
+void accumulate_pairs(const PairBlock&, bool, Vec3*, Vec3*, std::size_t, Vec3*, Vec3*, Vec3*) {}
 
 #else
 
@@ -211,6 +211,23 @@ constexpr std::array<std::uint32_t, 256> vec3_element_masks = [] {
 
 // Uniform: every pebble has the same radius and mass, so R* and m* are the constants of `in`
 // (computed by the same formula, hence the same numbers) and need neither gathers nor a division.
+// The owner of each listed pair of pebbles [first_pebble, last_pebble), from the offsets: a
+// block-local array in the cache instead of a list-long stream. Eight lanes per store, so a pebble
+// with up to eight partners costs one store and no branch that depends on its count.
+PEBSIM_AVX512 void fill_owners(const std::uint32_t* off, std::size_t first_pebble,
+                               std::size_t last_pebble, PairBlock& out) {
+  const std::uint32_t first = off[first_pebble];
+  for (std::size_t i = first_pebble; i < last_pebble; ++i) {
+    const __m256i owner = _mm256_set1_epi32(static_cast<int>(i));
+    std::uint32_t k = off[i] - first;
+    const std::uint32_t end = off[i + 1] - first;
+    do {
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(out.list_owner + k), owner);
+      k += 8;
+    } while (k < end);
+  }
+}
+
 template <bool Uniform>
 PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint32_t last,
                             PairBlock& out) {
@@ -224,14 +241,26 @@ PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint3
   // Pass 1, over the listed pairs: which touch. Their indices and separations are packed into
   // `out`; the others lose their history.
   std::uint32_t touching = 0;
+  // One line of each prefetched array per iteration (the rest after the loop).
+  const char* pf[5] = {reinterpret_cast<const char*>(in.position + in.prefetch_first),
+                       reinterpret_cast<const char*>(in.velocity + in.prefetch_first),
+                       reinterpret_cast<const char*>(in.angular_velocity + in.prefetch_first),
+                       reinterpret_cast<const char*>(in.force + in.prefetch_first),
+                       reinterpret_cast<const char*>(in.torque + in.prefetch_first)};
+  const std::size_t pf_len = (in.prefetch_last - in.prefetch_first) * sizeof(Vec3);
+  std::size_t pf_at = 0;
   for (std::uint32_t k = first; k < last; k += 8) {
+    if (pf_at < pf_len) {
+      for (const char* a : pf) __builtin_prefetch(a + pf_at);
+      pf_at += 64;
+    }
     const unsigned count = last - k < 8 ? last - k : 8;
     const __mmask8 valid = static_cast<__mmask8>((1u << count) - 1u);
     // Tail lanes read pebble 0 against itself; they are masked out below.
     const __m256i j = _mm256_maskz_loadu_epi32(valid, in.partner + k);
-    const __m256i i = _mm256_maskz_loadu_epi32(valid, in.owner + k);
+    const __m256i i = _mm256_maskz_loadu_epi32(valid, out.list_owner + (k - first));
     const __m256i i3 = _mm256_mullo_epi32(i, three), j3 = _mm256_mullo_epi32(j, three);
-    const OwnerRun run = owner_run(in.owner + k, count, i);
+    const OwnerRun run = owner_run(out.list_owner + (k - first), count, i);
     const V3 xi = owner_vec3(in.position, in.pebbles, run, i3);
     const V3 xj = gather_vec3(in.position, j3);
     const __m512d ri = Uniform ? _mm512_set1_pd(in.uniform_radius) : gather(in.radius, i);
@@ -264,6 +293,8 @@ PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint3
   }
   out.touching = touching;
 
+  for (; pf_at < pf_len; pf_at += 64)
+    for (const char* a : pf) __builtin_prefetch(a + pf_at);
   // Pass 2, over the touching pairs: the contact law.
   for (std::uint32_t t = 0; t < touching; t += 8) {
     const unsigned count = touching - t < 8 ? touching - t : 8;
@@ -369,8 +400,10 @@ PEBSIM_AVX512 void evaluate_walls(const WallInput& in, WallBlock& out) {
 
 }  // namespace
 
-void evaluate_pair_block(const PairInput& in, std::uint32_t first, std::uint32_t last,
+void evaluate_pair_block(const PairInput& in, std::size_t first_pebble, std::size_t last_pebble,
                          PairBlock& out) {
+  const std::uint32_t first = in.offsets[first_pebble], last = in.offsets[last_pebble];
+  fill_owners(in.offsets, first_pebble, last_pebble, out);
   if (in.uniform)
     evaluate<true>(in, first, last, out);
   else
@@ -378,7 +411,7 @@ void evaluate_pair_block(const PairInput& in, std::uint32_t first, std::uint32_t
 }
 
 PEBSIM_AVX512 void accumulate_pairs(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t,
-                                    Vec3* history) {
+                                    std::size_t own_end, Vec3* fb, Vec3* tb, Vec3* history) {
   // The additions of the scalar loop, in its order (list order).
   const double* torque_j = uniform ? pairs.torque_i : pairs.torque_j;
   for (std::uint32_t q = 0; q < pairs.touching; ++q) {
@@ -390,8 +423,10 @@ PEBSIM_AVX512 void accumulate_pairs(const PairBlock& pairs, bool uniform, Vec3* 
     history[pairs.pair[q]] = Vec3{h[0], h[1], h[2]};
     f[i] += Vec3{force[0], force[1], force[2]};
     t[i] -= Vec3{ti[0], ti[1], ti[2]};
-    f[j] -= Vec3{force[0], force[1], force[2]};
-    t[j] -= Vec3{tj[0], tj[1], tj[2]};
+    Vec3* fj = j < own_end ? f : fb;
+    Vec3* tq = j < own_end ? t : tb;
+    fj[j] -= Vec3{force[0], force[1], force[2]};
+    tq[j] -= Vec3{tj[0], tj[1], tj[2]};
   }
 }
 

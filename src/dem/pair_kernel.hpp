@@ -27,6 +27,7 @@ struct PairBlock {
   static constexpr std::size_t capacity = 256;  ///< listed pairs per block (~45 KB of buffers)
   static constexpr std::size_t stride = capacity + 8;        // slack for whole-vector stores
   std::uint32_t touching = 0;                                ///< touching pairs in the block
+  alignas(64) std::uint32_t list_owner[stride];              ///< i of each listed pair of the block
   alignas(64) std::uint32_t pair[stride];                    ///< list index k of each touching pair
   alignas(64) std::uint32_t owner[stride], partner[stride];  ///< its i and j
   alignas(64) double dx[stride], dy[stride], dz[stride], dist2[stride];  ///< x_i - x_j
@@ -44,12 +45,18 @@ struct PairInput {
   const Vec3* angular_velocity = nullptr;
   const double* radius = nullptr;
   const double* mass = nullptr;
-  std::size_t pebbles = 0;                 ///< length of the pebble arrays
-  const std::uint32_t* owner = nullptr;    ///< i of each pair
+  std::size_t pebbles = 0;  ///< length of the pebble arrays
+  const std::uint32_t* offsets =
+      nullptr;  ///< the list: partners of i at [offsets[i], offsets[i+1])
   const std::uint32_t* partner = nullptr;  ///< j of each pair
   Vec3* history = nullptr;                 ///< tangential history per pair, updated in place
   const ContactLaw* law = nullptr;
   double dt = 0.0;
+  /// Arrays (with position, velocity, angular_velocity) whose lines of pebbles
+  /// [prefetch_first, prefetch_last) the pass prefetches, spread over its loop.
+  const Vec3* force = nullptr;
+  const Vec3* torque = nullptr;
+  std::size_t prefetch_first = 0, prefetch_last = 0;
   /// All pebbles alike (one radius, one mass): R* and m* of every pair are these constants.
   bool uniform = false;
   double uniform_radius = 0.0, uniform_effective_radius = 0.0, uniform_effective_mass = 0.0;
@@ -99,16 +106,18 @@ struct WallInput {
 /// True when this CPU (and its operating system) runs the AVX-512 kernel.
 bool vector_pair_kernel_available();
 
-/// Evaluates pairs [first, last) (last - first <= PairBlock::capacity) into `out`
-/// (accumulate_pairs then adds the results and stores the histories).
-/// Only call when vector_pair_kernel_available().
-void evaluate_pair_block(const PairInput& in, std::uint32_t first, std::uint32_t last,
+/// Evaluates the listed pairs of pebbles [first_pebble, last_pebble) (at most
+/// PairBlock::capacity pairs) into `out` (accumulate_pairs then adds the results and stores the
+/// histories). Only call when vector_pair_kernel_available().
+void evaluate_pair_block(const PairInput& in, std::size_t first_pebble, std::size_t last_pebble,
                          PairBlock& out);
 
 /// Adds the results of a block's touching pairs to the forces f and torques t of both pebbles,
 /// pair by pair in list order as the scalar loop does, and stores their updated histories.
-/// `uniform` as in PairInput.
-void accumulate_pairs(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t, Vec3* history);
+/// Partners j >= own_end (another thread's pebbles) add to fb and tb instead. `uniform` as in
+/// PairInput.
+void accumulate_pairs(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t, std::size_t own_end,
+                      Vec3* fb, Vec3* tb, Vec3* history);
 
 /// Evaluates the wall contacts of `out` into its results (the law of ContactLaw::evaluate with
 /// R* = R_i, m* = m_i; same numbers as DemSystem's scalar wall loop). Only call when
