@@ -1,5 +1,7 @@
 #include "dem/neighbor_list.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -50,16 +52,16 @@ void NeighborList::bin(const std::vector<Vec3>& position, double cell_size) {
     fail("neighbour grid of {} cells is too large: the domain is far bigger than the pebbles",
          cells);
   cell_start_.assign(cells + 1, 0);
-  std::vector<int> cell(position.size());
+  cell_.resize(position.size());
   for (std::size_t i = 0; i < position.size(); ++i) {
-    cell[i] = cell_of(position[i]);
-    ++cell_start_[cell[i] + 1];
+    cell_[i] = static_cast<std::uint32_t>(cell_of(position[i]));
+    ++cell_start_[cell_[i] + 1];
   }
   std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
   cell_items_.resize(position.size());
   std::vector<std::uint32_t> cursor(cell_start_.begin(), cell_start_.end() - 1);
   for (std::size_t i = 0; i < position.size(); ++i)
-    cell_items_[cursor[cell[i]]++] = static_cast<std::uint32_t>(i);
+    cell_items_[cursor[cell_[i]]++] = static_cast<std::uint32_t>(i);
 }
 
 std::vector<std::size_t> NeighborList::cell_order(const std::vector<Vec3>& position,
@@ -73,48 +75,59 @@ void NeighborList::fill(const std::vector<Vec3>& position, const std::vector<dou
   const std::size_t n = position.size();
   const double r_max = n ? *std::max_element(radius.begin(), radius.end()) : 0.0;
   bin(position, 2.0 * r_max + skin_);
-  std::vector<std::uint32_t> counts(n + 1, 0);
-  // Two passes over the same stencil: count, then fill; each pebble's partners end up sorted.
-  auto visit = [&](std::size_t i, auto&& emit) {
-    const Vec3& p = position[i];
-    const int cx = static_cast<int>(cell_of(p) % nx_);
-    const int cy = static_cast<int>((cell_of(p) / nx_) % ny_);
-    const int cz = static_cast<int>(cell_of(p) / (nx_ * ny_));
-    for (int dz = -1; dz <= 1; ++dz) {
-      const int z = cz + dz;
-      if (z < 0 || z >= nz_) continue;
-      for (int dy = -1; dy <= 1; ++dy) {
-        const int y = cy + dy;
-        if (y < 0 || y >= ny_) continue;
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int x = cx + dx;
-          if (x < 0 || x >= nx_) continue;
-          const int c = (z * ny_ + y) * nx_ + x;
-          for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
+  offsets_.assign(n + 1, 0);
+  const int threads = n >= parallel_threshold ? omp_get_max_threads() : 1;
+  // One pass over the stencil: each thread collects the partners of its contiguous pebbles (in
+  // pebble order), then copies them into place.
+  std::vector<std::vector<std::uint32_t>> found(threads);
+  std::vector<std::size_t> first_of(threads, n);
+#pragma omp parallel num_threads(threads)
+  {
+    const int tid = omp_get_thread_num();
+    std::vector<std::uint32_t>& out = found[tid];
+    out.clear();
+    out.reserve(8 * (n / threads + 1));
+    std::size_t used = 0;
+#pragma omp for schedule(static)
+    for (std::size_t i = 0; i < n; ++i) {
+      if (first_of[tid] == n) first_of[tid] = i;
+      const Vec3 p = position[i];
+      const double ri = radius[i];
+      const std::uint32_t c = cell_[i];
+      const int cx = static_cast<int>(c % nx_);
+      const int cy = static_cast<int>((c / nx_) % ny_);
+      const int cz = static_cast<int>(c / (nx_ * ny_));
+      const int x0 = std::max(cx - 1, 0), x1 = std::min(cx + 1, nx_ - 1);
+      const std::size_t start = used;
+      for (int z = std::max(cz - 1, 0); z <= std::min(cz + 1, nz_ - 1); ++z)
+        for (int y = std::max(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y) {
+          // The three cells x0..x1 of a row are consecutive: one range of candidates.
+          const int row = (z * ny_ + y) * nx_;
+          const std::uint32_t k0 = cell_start_[row + x0], k1 = cell_start_[row + x1 + 1];
+          if (out.size() < used + (k1 - k0)) out.resize(2 * (used + (k1 - k0)));
+          for (std::uint32_t k = k0; k < k1; ++k) {  // branch-free: write, keep when listed
             const std::uint32_t j = cell_items_[k];
-            if (j <= i) continue;
-            const double reach = radius[i] + radius[j] + skin_;
-            if (norm2(position[j] - p) < reach * reach) emit(j);
+            const double reach = ri + radius[j] + skin_;
+            out[used] = j;
+            used += (j > i) & (norm2(position[j] - p) < reach * reach) ? 1 : 0;
           }
         }
+      // Partners sorted by index (insertion sort: a handful, mostly in order already).
+      for (std::size_t a = start + 1; a < used; ++a) {
+        const std::uint32_t v = out[a];
+        std::size_t b = a;
+        for (; b > start && out[b - 1] > v; --b) out[b] = out[b - 1];
+        out[b] = v;
       }
+      offsets_[i + 1] = static_cast<std::uint32_t>(used - start);
     }
-  };
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t c = 0;
-    visit(i, [&](std::uint32_t) { ++c; });
-    counts[i + 1] = c;
+    out.resize(used);
   }
-  offsets_.assign(n + 1, 0);
-  std::partial_sum(counts.begin(), counts.end(), offsets_.begin());
+  std::partial_sum(offsets_.begin(), offsets_.end(), offsets_.begin());
   partners_.resize(offsets_[n]);
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t at = offsets_[i];
-    visit(i, [&](std::uint32_t j) { partners_[at++] = j; });
-    std::sort(partners_.begin() + offsets_[i], partners_.begin() + offsets_[i + 1]);
-  }
+  for (int t = 0; t < threads; ++t)
+    if (first_of[t] < n)
+      std::copy(found[t].begin(), found[t].end(), partners_.begin() + offsets_[first_of[t]]);
   find_max_gap();
   reference_ = position;
   ++builds_;
@@ -210,7 +223,7 @@ void NeighborList::read_state(std::istream& is) {
 }
 
 std::size_t NeighborList::memory_bytes() const {
-  return (cell_start_.capacity() + cell_items_.capacity() + offsets_.capacity() +
+  return (cell_start_.capacity() + cell_items_.capacity() + cell_.capacity() + offsets_.capacity() +
           partners_.capacity()) *
              sizeof(std::uint32_t) +
          (history_.capacity() + reference_.capacity()) * sizeof(Vec3);

@@ -75,7 +75,7 @@ class NeighborList {
   // cells
   double cell_size_ = 0.0;
   int nx_ = 0, ny_ = 0, nz_ = 0;
-  std::vector<std::uint32_t> cell_start_, cell_items_;
+  std::vector<std::uint32_t> cell_start_, cell_items_, cell_;  // cell_: of each pebble
   // list
   std::vector<std::uint32_t> offsets_, partners_;
   std::vector<Vec3> history_;
