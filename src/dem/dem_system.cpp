@@ -175,18 +175,19 @@ void DemSystem::find_wall_hits(std::size_t i, WallBlock& hits) {
   int* slot_feature = wall_feature_.data() + i * max_wall_contacts;
   Vec3* slot_hist = wall_history_.data() + i * max_wall_contacts;
   bool touched[max_wall_contacts] = {false, false, false, false};
-  cavity_.for_each_contact(
-      particles_.position[i], particles_.radius[i], [&](const geometry::WallContact& c) {
-        int s = -1;
-        for (int q = 0; q < max_wall_contacts; ++q)
-          if (slot_feature[q] == c.feature) s = q;
-        if (s < 0)
-          for (int q = 0; q < max_wall_contacts && s < 0; ++q)
-            if (slot_feature[q] < 0) s = q, slot_feature[q] = c.feature, slot_hist[q] = Vec3{};
-        if (s >= 0) touched[s] = true;
-        const auto slot = s >= 0 ? static_cast<std::int32_t>(i * max_wall_contacts + s) : -1;
-        hits.add(static_cast<std::uint32_t>(i), slot, c.overlap, c.normal);
-      });
+  // Alike pebbles: element 0's radius (the radius array is not streamed otherwise).
+  const double radius = particles_.radius[alike_ ? 0 : i];
+  cavity_.for_each_contact(particles_.position[i], radius, [&](const geometry::WallContact& c) {
+    int s = -1;
+    for (int q = 0; q < max_wall_contacts; ++q)
+      if (slot_feature[q] == c.feature) s = q;
+    if (s < 0)
+      for (int q = 0; q < max_wall_contacts && s < 0; ++q)
+        if (slot_feature[q] < 0) s = q, slot_feature[q] = c.feature, slot_hist[q] = Vec3{};
+    if (s >= 0) touched[s] = true;
+    const auto slot = s >= 0 ? static_cast<std::int32_t>(i * max_wall_contacts + s) : -1;
+    hits.add(static_cast<std::uint32_t>(i), slot, c.overlap, c.normal);
+  });
   for (int q = 0; q < max_wall_contacts; ++q)
     if (!touched[q]) slot_feature[q] = -1;
 }
@@ -197,7 +198,8 @@ void DemSystem::evaluate_wall_hits(WallBlock& hits) const {
   for (std::size_t q = 0; q < hits.size(); ++q) {
     const std::size_t i = hits.pebble[q];
     const Vec3 vi = particles_.velocity[i], wi = particles_.angular_velocity[i];
-    const double ri = particles_.radius[i], mi = particles_.mass[i];
+    const std::size_t e = alike_ ? 0 : i;  // alike pebbles: element 0
+    const double ri = particles_.radius[e], mi = particles_.mass[e];
     const Vec3 nrm{hits.nx[q], hits.ny[q], hits.nz[q]};
     const double overlap = hits.overlap[q];
     const double ai = ri - overlap;
@@ -291,19 +293,12 @@ double DemSystem::sweep(int moved, bool initialised) {
   const std::uint32_t* nbr = list_.partners().data();
   Vec3* hist = list_.history().data();
   const ContactLaw pl = pebble_law_;
-  PairInput input{x,
-                  v,
-                  w,
-                  rad,
-                  mass,
-                  n,
-                  off,
-                  nbr,
-                  hist,
-                  &pl,
-                  dt,
-                  particles_.force.data(),
-                  particles_.torque.data()};
+  PairInput input;
+  input.position = x, input.velocity = v, input.angular_velocity = w;
+  input.radius = rad, input.mass = mass, input.pebbles = n;
+  input.offsets = off, input.partner = nbr, input.pairs = list_.pair_count();
+  input.history = hist, input.law = &pl, input.dt = dt;
+  input.force = particles_.force.data(), input.torque = particles_.torque.data();
   if (alike_) {
     // The pair formulas below with ri = rj and mi = mj, so the numbers are the same.
     const double r = rad[0], m = mass[0], rsum = r + r, msum = m + m;

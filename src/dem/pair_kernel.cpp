@@ -249,10 +249,22 @@ PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint3
                        reinterpret_cast<const char*>(in.torque + in.prefetch_first)};
   const std::size_t pf_len = (in.prefetch_last - in.prefetch_first) * sizeof(Vec3);
   std::size_t pf_at = 0;
+  // The next block's partners and histories (as far ahead as this block is long): the hardware
+  // prefetchers fall behind on them.
+  const std::uint32_t span = last - first;
+  const std::uint32_t ahead_end =
+      in.pairs > span + 8 ? static_cast<std::uint32_t>(in.pairs - 8) : 0;
   for (std::uint32_t k = first; k < last; k += 8) {
     if (pf_at < pf_len) {
       for (const char* a : pf) __builtin_prefetch(a + pf_at);
       pf_at += 64;
+    }
+    if (k + span < ahead_end) {
+      const char* h = reinterpret_cast<const char*>(in.history + k + span);
+      __builtin_prefetch(in.partner + k + span);
+      __builtin_prefetch(h, 1);
+      __builtin_prefetch(h + 64, 1);
+      __builtin_prefetch(h + 128, 1);
     }
     const unsigned count = last - k < 8 ? last - k : 8;
     const __mmask8 valid = static_cast<__mmask8>((1u << count) - 1u);

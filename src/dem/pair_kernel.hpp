@@ -49,6 +49,7 @@ struct PairInput {
   const std::uint32_t* offsets =
       nullptr;  ///< the list: partners of i at [offsets[i], offsets[i+1])
   const std::uint32_t* partner = nullptr;  ///< j of each pair
+  std::size_t pairs = 0;                   ///< length of the list
   Vec3* history = nullptr;                 ///< tangential history per pair, updated in place
   const ContactLaw* law = nullptr;
   double dt = 0.0;
