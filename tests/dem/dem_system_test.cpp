@@ -1,7 +1,9 @@
 #include "dem/dem_system.hpp"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
+#include <algorithm>
 #include <cstring>
 #include <sstream>
 
@@ -89,4 +91,63 @@ TEST(DemSystem, SameThreadCountGivesIdenticalRuns) {
   b.run(800);
   for (std::size_t i = 0; i < a.particles().size(); ++i)
     ASSERT_TRUE(same_bits(a.particles().velocity[i].x, b.particles().velocity[i].x));
+}
+
+namespace {
+// 2,500 pebbles (above the parallel threshold) thrown about at up to 1 m/s in a cylinder, falling
+// onto the floor: fast motion, many list rebuilds.
+DemSystem falling_bed() {
+  geometry::Cavity cavity(geometry::WallProfile({{0.6, 0.0}, {0.6, 2.0}}),
+                          geometry::HorizontalPlane{0.0, true}, std::nullopt,
+                          geometry::ActiveCore{});
+  DemSystem sys(cavity, pebsim::testing::paper_settings(0.5, 0.3));
+  std::mt19937_64 rng(5);
+  sys.add(insert_lattice(cavity, {0.035, 1.9, 1.0}, 2500, PebbleSpec{}, rng, 0));
+  return sys;
+}
+}  // namespace
+
+TEST(DemSystem, NeighbourListIsValidAfterEveryStep) {
+  // The drift bounds the displacements by the largest speed and checks them only near the skin:
+  // after every step no pebble may be farther than skin / 2 from where the list was built.
+  DemSystem sys = falling_bed();
+  const NeighborList& list = sys.neighbors();
+  double closest = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    sys.step();
+    const double d2 = list.max_displacement2(sys.particles().position);
+    ASSERT_LE(d2, list.rebuild_distance2()) << "step " << k;
+    closest = std::max(closest, d2 / list.rebuild_distance2());
+  }
+  EXPECT_GT(list.builds(), 10);  // the pebbles moved: the list was rebuilt many times
+  EXPECT_GT(closest, 0.8);       // and some rebuilds came only just in time
+}
+
+TEST(DemSystem, OneAndTwoThreadsGiveTheSamePhysics) {
+  // Two threads split the pebbles; pairs across the split add to the other thread's pebbles
+  // through a buffer. Only the summation order differs from one thread: agreement to rounding.
+  DemSystem settled = falling_bed();
+  settled.run(4000);  // a packed bed at the floor, with contacts across the split
+  ASSERT_GT(settled.contact_stats().pair_contacts, 1000);
+  std::stringstream state;
+  settled.write_state(state);
+  const int saved = omp_get_max_threads();
+  std::vector<ParticleSet> result;
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    DemSystem sys = falling_bed();
+    state.seekg(0);
+    sys.read_state(state);
+    sys.run(50);
+    result.push_back(sys.particles());
+  }
+  omp_set_num_threads(saved);
+  double worst_force = 0.0, worst_position = 0.0, scale = 0.0;
+  for (std::size_t i = 0; i < result[0].size(); ++i) {
+    worst_force = std::max(worst_force, norm(result[0].force[i] - result[1].force[i]));
+    worst_position = std::max(worst_position, norm(result[0].position[i] - result[1].position[i]));
+    scale = std::max(scale, norm(result[0].force[i]));
+  }
+  EXPECT_LT(worst_force, 1e-7 * scale);
+  EXPECT_LT(worst_position, 1e-12);
 }
