@@ -1,17 +1,21 @@
 // DEM throughput on the dense settled bed of SPEC section 7 (30,000 pebbles, r = 3 cm, cylinder
 // r = 0.9 m, LIGGGHTS hertz + tangential history law, dt = 1e-5 s), at 1 and 2 threads, and on
-// 2x, 4x and 8x taller beds (stacked copies) to check the cost per particle-step stays flat.
+// 2x, 4x and 8x taller beds (stacked copies) to check the cost per particle-step stays flat
+// (SizeScaling: the 1x and 8x beds in alternating bursts, for a ratio robust to a shared machine).
 //
 // The bed is bench/data/settled_30k.csv: the state LIGGGHTS reached settling the common initial
 // lattice of ../shared/peers (converted by tools/dump_to_pebbles_csv.py), so both codes time the
 // same dense bed. Counters: particle_steps_per_second, bytes_per_pebble.
 //
 //   build/bench/dem_bench                       # all
-//   build/bench/dem_bench --benchmark_filter='DenseBed/1/'
+//   build/bench/dem_bench --benchmark_filter='DenseBed/threads:1/'
+//   build/bench/dem_bench --benchmark_filter='SizeScaling'
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
+#include <vector>
 
 #include "dem/dem_system.hpp"
 #include "io/pebble_writers.hpp"
@@ -76,7 +80,47 @@ void DenseBed(benchmark::State& state) {
       static_cast<double>(sys.neighbors().pair_count()) / sys.particles().size();
 }
 
+// Cost per particle-step of the 8x bed (240,000 pebbles) over the 1x bed (30,000), measured in
+// alternating bursts of the same particle-steps (240 steps of the small bed, 30 of the large), so
+// that both sizes see the same phases of a shared machine; counters: the median cost of each size
+// [ns per particle-step] and the median of the per-round ratios.
+void SizeScaling(benchmark::State& state) {
+  const int threads = static_cast<int>(state.range(0));
+  omp_set_num_threads(threads);
+  dem::DemSystem small = make_system(1), large = make_system(8);
+  small.run(500);
+  large.run(500);
+  auto cost = [](dem::DemSystem& sys, int steps) {
+    const auto t0 = std::chrono::steady_clock::now();
+    sys.run(steps);
+    const std::chrono::duration<double, std::nano> t = std::chrono::steady_clock::now() - t0;
+    return t.count() / (static_cast<double>(steps) * sys.particles().size());
+  };
+  std::vector<double> cost_small, cost_large, ratio;
+  for (auto _ : state) {
+    const double a = cost(small, 240), b = cost(large, 30);
+    cost_small.push_back(a);
+    cost_large.push_back(b);
+    ratio.push_back(b / a);
+  }
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+  };
+  state.counters["ns_per_particle_step_30k"] = median(cost_small);
+  state.counters["ns_per_particle_step_240k"] = median(cost_large);
+  state.counters["cost_ratio_240k_over_30k"] = median(ratio);
+}
+
 }  // namespace
+
+BENCHMARK(SizeScaling)
+    ->ArgNames({"threads"})
+    ->Arg(1)
+    ->Arg(2)
+    ->Iterations(15)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 BENCHMARK(DenseBed)
     ->ArgNames({"threads", "stack", "scalar"})
