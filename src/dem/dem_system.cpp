@@ -389,6 +389,7 @@ double DemSystem::sweep(int moved, bool initialised) {
         // that far), spread over its loop (a burst of misses would stall it).
         block_input.prefetch_first = std::min(n, i0 + prefetch_gap);
         block_input.prefetch_last = std::min(n, i1 + prefetch_gap);
+        block_input.prefetch_own_last = last;
         // The wall slots of the next block's pebbles near a wall (a sparse pattern the hardware
         // does not follow).
         for (std::size_t i = i1; i < std::min(last, i1 + (i1 - i0)); ++i)

@@ -1,5 +1,6 @@
 #include "dem/pair_kernel.hpp"
 
+#include <algorithm>
 #include <array>
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -248,6 +249,10 @@ PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint3
                        reinterpret_cast<const char*>(in.force + in.prefetch_first),
                        reinterpret_cast<const char*>(in.torque + in.prefetch_first)};
   const std::size_t pf_len = (in.prefetch_last - in.prefetch_first) * sizeof(Vec3);
+  // Forces and torques only of this thread's pebbles: the next thread writes its own in place.
+  const std::size_t own_last =
+      std::max(in.prefetch_first, std::min(in.prefetch_last, in.prefetch_own_last));
+  const std::size_t pf_len_own = (own_last - in.prefetch_first) * sizeof(Vec3);
   std::size_t pf_at = 0;
   // The next block's partners and histories (as far ahead as this block is long): the hardware
   // prefetchers fall behind on them.
@@ -256,7 +261,9 @@ PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint3
       in.pairs > span + 8 ? static_cast<std::uint32_t>(in.pairs - 8) : 0;
   for (std::uint32_t k = first; k < last; k += 8) {
     if (pf_at < pf_len) {
-      for (const char* a : pf) __builtin_prefetch(a + pf_at);
+      for (int a = 0; a < 3; ++a) __builtin_prefetch(pf[a] + pf_at);
+      if (pf_at < pf_len_own)
+        for (int a = 3; a < 5; ++a) __builtin_prefetch(pf[a] + pf_at);
       pf_at += 64;
     }
     if (k + span < ahead_end) {
@@ -306,7 +313,7 @@ PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint3
   out.touching = touching;
 
   for (; pf_at < pf_len; pf_at += 64)
-    for (const char* a : pf) __builtin_prefetch(a + pf_at);
+    for (int a = 0; a < (pf_at < pf_len_own ? 5 : 3); ++a) __builtin_prefetch(pf[a] + pf_at);
   // Pass 2, over the touching pairs: the contact law.
   for (std::uint32_t t = 0; t < touching; t += 8) {
     const unsigned count = touching - t < 8 ? touching - t : 8;

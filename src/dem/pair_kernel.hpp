@@ -58,6 +58,7 @@ struct PairInput {
   const Vec3* force = nullptr;
   const Vec3* torque = nullptr;
   std::size_t prefetch_first = 0, prefetch_last = 0;
+  std::size_t prefetch_own_last = 0;  ///< force and torque lines only below this pebble
   /// All pebbles alike (one radius, one mass): R* and m* of every pair are these constants.
   bool uniform = false;
   double uniform_radius = 0.0, uniform_effective_radius = 0.0, uniform_effective_mass = 0.0;
