@@ -335,7 +335,9 @@ double DemSystem::sweep(int moved, bool initialised) {
     Vec3* tb = tid + 1 < threads ? torque_buffer_.data() + tid * n : nullptr;
     // This thread's first pebbles up to `deferred_end` are partners of earlier threads' pebbles:
     // they are complete, and may move, only once those threads are done.
-    std::size_t deferred_end = first;
+    // At least eight: the kernel loads the owners' data eight pebbles at a time, and the unused
+    // lanes of the previous thread's last load must not see pebbles that move meanwhile.
+    std::size_t deferred_end = tid > 0 ? first + 8 : first;
     for (int q = 0; q < tid; ++q) deferred_end = std::max(deferred_end, foreign_end_[q]);
     deferred_end = std::min(deferred_end, last);
     Vec3 wall_sum{};
