@@ -18,10 +18,9 @@ double NeighborList::max_displacement2(const std::vector<Vec3>& position) const 
   const std::size_t n = position.size();
   double d2max = 0.0;
   int bad = 0;
-#pragma omp parallel for schedule(static) reduction(max      \
-                                                    : d2max) \
-    reduction(|                                              \
-              : bad) if (n >= parallel_threshold)
+  // clang-format off
+#pragma omp parallel for schedule(static) reduction(max : d2max) reduction(| : bad) if (n >= parallel_threshold)
+  // clang-format on
   for (std::size_t i = 0; i < n; ++i) {
     const double d2 = norm2(position[i] - reference_[i]);
     d2max = std::max(d2max, d2);

@@ -210,8 +210,6 @@ constexpr std::array<std::uint32_t, 256> vec3_element_masks = [] {
   return m;
 }();
 
-// Uniform: every pebble has the same radius and mass, so R* and m* are the constants of `in`
-// (computed by the same formula, hence the same numbers) and need neither gathers nor a division.
 // The owner of each listed pair of pebbles [first_pebble, last_pebble), from the offsets: a
 // block-local array in the cache instead of a list-long stream. Eight lanes per store, so a pebble
 // with up to eight partners costs one store and no branch that depends on its count.
@@ -229,6 +227,8 @@ PEBSIM_AVX512 void fill_owners(const std::uint32_t* off, std::size_t first_pebbl
   }
 }
 
+// Uniform: every pebble has the same radius and mass, so R* and m* are the constants of `in`
+// (computed by the same formula, hence the same numbers) and need neither gathers nor a division.
 template <bool Uniform>
 PEBSIM_AVX512 void evaluate(const PairInput& in, std::uint32_t first, std::uint32_t last,
                             PairBlock& out) {
