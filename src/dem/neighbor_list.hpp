@@ -29,13 +29,7 @@ class NeighborList {
   /// Largest squared displacement of a pebble since the last build; infinite when never built
   /// for these pebbles or a position is NaN.
   double max_displacement2(const std::vector<Vec3>& position) const;
-  /// True when some position moved more than skin/2 since the last build (or never built).
-  bool needs_rebuild(const std::vector<Vec3>& position) const {
-    return !(max_displacement2(position) <= rebuild_distance2());
-  }
-  /// Positions at the last build, and the squared displacement beyond which a rebuild is due
-  /// (for callers that test displacements in their own loop).
-  const std::vector<Vec3>& reference() const { return reference_; }
+  /// The squared displacement beyond which a rebuild is due.
   double rebuild_distance2() const { return 0.25 * skin_ * skin_; }
   /// Rebuilds from the current positions, keeping the history of pairs that remain.
   void build(const std::vector<Vec3>& position, const std::vector<double>& radius);
