@@ -2,8 +2,10 @@
 /// The DEM engine: pebbles in a cavity, integrated by velocity Verlet with rotation.
 ///
 /// One step: half kick, drift -> (rebuild the neighbour list if needed) -> forces (pairs, walls,
-/// gravity, external) -> half kick. Forces are accumulated per thread and reduced in a fixed order,
-/// so results are identical run to run for a fixed thread count.
+/// gravity, external) -> half kick, the kicks made per block of pebbles inside the force sweep
+/// (docs/dem.md). Each thread adds into its own pebbles in place and into a buffer for the next
+/// thread's first pebbles, added in a fixed order, so results are identical run to run for a fixed
+/// thread count.
 #include <array>
 #include <cstdint>
 #include <istream>
