@@ -24,7 +24,7 @@ namespace pebsim::dem {
 /// The touching pairs of one block and their results, in list order. Indices and separations are
 /// structure of arrays; the results are padded 3-vectors [x y z 0], ready for the accumulation.
 struct PairBlock {
-  static constexpr std::size_t capacity = 256;  ///< listed pairs per block (~45 KB of buffers)
+  static constexpr std::size_t capacity = 256;  ///< listed pairs per block (~46 KB of buffers)
   static constexpr std::size_t stride = capacity + 8;        // slack for whole-vector stores
   std::uint32_t touching = 0;                                ///< touching pairs in the block
   alignas(64) std::uint32_t list_owner[stride];              ///< i of each listed pair of the block
@@ -46,8 +46,8 @@ struct PairInput {
   const double* radius = nullptr;
   const double* mass = nullptr;
   std::size_t pebbles = 0;  ///< length of the pebble arrays
-  const std::uint32_t* offsets =
-      nullptr;  ///< the list: partners of i at [offsets[i], offsets[i+1])
+  /// The list: partners of i at [offsets[i], offsets[i+1]).
+  const std::uint32_t* offsets = nullptr;
   const std::uint32_t* partner = nullptr;  ///< j of each pair
   std::size_t pairs = 0;                   ///< length of the list
   Vec3* history = nullptr;                 ///< tangential history per pair, updated in place
