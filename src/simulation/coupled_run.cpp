@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <set>
 #include <sstream>
 
 #include "core/binary_io.hpp"
@@ -24,6 +25,7 @@
 #include "io/dem_case.hpp"
 #include "io/field_writers.hpp"
 #include "io/flow_config.hpp"
+#include "io/output_folder.hpp"
 #include "io/pebble_writers.hpp"
 #include "io/pvd_series.hpp"
 #include "simulation/dem_outputs.hpp"
@@ -43,6 +45,9 @@ namespace {
 
 constexpr std::uint64_t run_magic = 0x314e555242455050ULL;  // "PPEBRUN1"
 enum class Phase : std::uint8_t { fill = 0, pack = 1, done = 2 };
+/// The files of a checkpoint (kept when a run resumes in the folder it resumes from).
+const std::set<std::string> checkpoint_files = {"checkpoint.dem", "checkpoint.coupling",
+                                                "checkpoint.json"};
 
 /// The scheduler's own state (what a checkpoint needs besides the DEM and the coupler).
 struct RunState {
@@ -96,15 +101,6 @@ void validate(const io::CaseFile& file, const CoupledCase& k) {
       k.coupling.settings.end_time > c.settle.max_time)
     root.table("coupling")
         .fail_key("end_time", fmt::format("exceeds dem.settle.max_time = {} s", c.settle.max_time));
-}
-
-void check_output_dir(const fs::path& out, const std::string& restart_dir) {
-  if (!fs::exists(out)) return;
-  if (!fs::is_directory(out))
-    fail("output folder '{}' is a file; choose another --output", out.string());
-  if (!fs::is_empty(out) && !fs::exists(out / "summary.json") && out != fs::path(restart_dir))
-    fail("output folder '{}' exists and is not a pebsim result; choose another --output",
-         out.string());
 }
 
 void write_atomic(const fs::path& path, const std::string& bytes) {
@@ -211,8 +207,6 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
   const io::DemCase& c = k.dem;
   const CouplingSettings& cs = k.coupling.settings;
   const bool transient = cs.mode == CouplingSettings::Mode::transient;
-  const fs::path dir = options.output_dir;
-  check_output_dir(dir, restart_dir);
   if (options.threads > 0)
     omp_set_num_threads(options.threads), Eigen::setNbThreads(options.threads);
   const int threads = omp_get_max_threads();
@@ -234,13 +228,20 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
                  sys.steps(), sys.time(), coupler.exchanges());
   }
 
-  // 2. Outputs.
-  fs::create_directories(dir / "figures");
-  DemOutputs out(dir.string(), c.output);
-  io::PvdSeries field_series((dir / "fields.pvd").string());
+  io::OutputFolder folder(options.output_dir);
+  const fs::path dir = folder.path();
+  // 2. Outputs: the earlier result here goes (but the checkpoint this run resumes from stays
+  // until the run writes its own).
+  std::error_code same_ec;
+  const bool resume_in_place =
+      !restart_dir.empty() && fs::equivalent(fs::path(restart_dir), dir, same_ec);
+  folder.clear_previous(resume_in_place ? checkpoint_files : std::set<std::string>{});
+  for (const std::string& name : checkpoint_files) folder.file(name);
+  DemOutputs out(folder, c.output);
+  io::PvdSeries field_series(folder.file("fields.pvd"));
   int field_frame = 0;
   double last_field_vtk = -1e300;
-  io::CsvWriter log((dir / "coupling_log.csv").string(),
+  io::CsvWriter log(folder.file("coupling_log.csv"),
                     "time_s,step,exchange,pebbles,kinetic_energy_per_pebble_j,max_porosity_change,"
                     "max_solid_temperature_change_k,pressure_drop_change,pressure_drop_pa,"
                     "frictional_pressure_drop_pa,outlet_mixed_temperature_k,"
@@ -263,7 +264,7 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
   auto write_field_frame = [&] {
     if (!k.coupling.field_vtk || !coupler.has_fields()) return;
     const std::string name = fmt::format("fields_{:06d}.vtr", field_frame++);
-    io::write_fields_vtr((dir / name).string(), coupler.grid(), coupler.solver().fields());
+    io::write_fields_vtr(folder.file(name), coupler.grid(), coupler.solver().fields());
     field_series.add(sys.time(), name);
     last_field_vtk = sys.time();
   };
@@ -363,7 +364,7 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
     summary["failed_in_phase"] = phase_name;
     summary["simulated_time_s"] = sys.time();
     summary["dem_steps"] = sys.steps();
-    io::write_json((dir / "summary.json").string(), summary);
+    io::write_json(folder.file("summary.json"), summary);
     throw;
   }
   if (status == "completed") st.phase = Phase::done;
@@ -377,16 +378,16 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
     temperature = coupling::pebble_temperatures(now, coupler.solver().fields());
     const auto& g = coupler.grid();
     const auto& f = coupler.solver().fields();
-    io::write_fields_csv((dir / "fields.csv").string(), g, f);
-    io::write_velocity_radial_csv((dir / "velocity_radial.csv").string(), g, f,
+    io::write_fields_csv(folder.file("fields.csv"), g, f);
+    io::write_velocity_radial_csv(folder.file("velocity_radial.csv"), g, f,
                                   k.coupling.profile_heights);
     if (sys.time() > last_field_vtk) write_field_frame();
   }
   out.log(sys);
   out.vtk(sys, temperature);
-  io::write_pebbles_csv((dir / "pebbles.csv").string(), P, temperature);
+  io::write_pebbles_csv(folder.file("pebbles.csv"), P, temperature);
   {
-    io::CsvWriter csv((dir / "porosity_radial.csv").string(), "z_m,distance_from_wall_m,porosity");
+    io::CsvWriter csv(folder.file("porosity_radial.csv"), "z_m,distance_from_wall_m,porosity");
     for (const auto& prof :
          dem::radial_porosity(P, c.cavity, c.output.porosity_heights, c.output.porosity_bin))
       for (std::size_t i = 0; i < prof.porosity.size(); ++i)
@@ -464,10 +465,9 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
     summary["max_solid_temperature_k"] = ts;
     summary["max_solid_minus_fluid_k"] = dts;
   }
-  io::write_json((dir / "summary.json").string(), summary);
+  io::write_json(folder.file("summary.json"), summary);
   if (c.output.figures)
-    draw_figures(find_source_dir(options.source_dir, "/proc/self/exe"), dir.string(),
-                 "plot_coupled.py");
+    draw_figures(find_source_dir(options.source_dir, "/proc/self/exe"), folder, "plot_coupled.py");
   if (status == "not_converged")
     fail(
         "the coupled steady state was not reached by dem.settle.max_time = {} s: kinetic energy "

@@ -5,19 +5,16 @@
 
 #include "dem/dem_system.hpp"
 #include "io/dem_case.hpp"
+#include "io/output_folder.hpp"
 #include "io/pebble_writers.hpp"
 #include "io/pvd_series.hpp"
 
 namespace pebsim::simulation {
 
-/// Makes `dir` ready for a run's results: creates it, or clears the files of an earlier pebsim
-/// result there. Refuses (pebsim::Error) a folder that holds other things, so nothing of the
-/// user's is overwritten.
-void prepare_output_dir(const std::string& dir);
-
 class DemOutputs {
  public:
-  DemOutputs(const std::string& dir, const io::OutputConfig& cfg);
+  /// Writes into `folder` (which outlives it).
+  DemOutputs(io::OutputFolder& folder, const io::OutputConfig& cfg);
   /// One row of dem_log.csv: time, step, kinetic energy, pebbles, contacts, max overlap / radius.
   void log(const dem::DemSystem& sys);
   /// One pebbles_NNNNNN.vtp, added to pebbles.pvd; `temperature` per pebble may be empty.
@@ -26,7 +23,7 @@ class DemOutputs {
   void maybe(const dem::DemSystem& sys, const std::vector<double>& temperature = {});
 
  private:
-  std::string dir_;
+  io::OutputFolder& folder_;
   io::OutputConfig cfg_;
   io::PvdSeries series_;
   io::CsvWriter log_;

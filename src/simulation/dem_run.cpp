@@ -5,7 +5,6 @@
 #include <spdlog/spdlog.h>
 
 #include <cstdlib>
-#include <filesystem>
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
@@ -19,13 +18,9 @@
 
 namespace pebsim::simulation {
 
-namespace fs = std::filesystem;
-
 nlohmann::json run_dem_case(const io::DemCase& c, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
   const int threads = omp_get_max_threads();
-  prepare_output_dir(options.output_dir);
-  const std::string dir = options.output_dir;
   Timer wall;
   nlohmann::json summary;
   summary["case"] = c.name;
@@ -34,7 +29,9 @@ nlohmann::json run_dem_case(const io::DemCase& c, const RunOptions& options) {
   summary["status"] = "running";
 
   dem::DemSystem sys(c.cavity, c.dem);
-  DemOutputs out(dir, c.output);
+  io::OutputFolder folder(options.output_dir);
+  folder.clear_previous();
+  DemOutputs out(folder, c.output);
   std::mt19937_64 rng(c.insertion.seed);
   std::int64_t settled_step = -1;
   double dense_rate = 0.0;
@@ -90,16 +87,16 @@ nlohmann::json run_dem_case(const io::DemCase& c, const RunOptions& options) {
     summary["failed_in_phase"] = phase;
     summary["simulated_time_s"] = sys.time();
     summary["dem_steps"] = sys.steps();
-    io::write_json(dir + "/summary.json", summary);
+    io::write_json(folder.file("summary.json"), summary);
     throw;
   }
 
   // 4. Results.
   out.log(sys);
   out.vtk(sys);
-  io::write_pebbles_csv(dir + "/pebbles.csv", sys.particles(), {});
+  io::write_pebbles_csv(folder.file("pebbles.csv"), sys.particles(), {});
   {
-    io::CsvWriter csv(dir + "/porosity_radial.csv", "z_m,distance_from_wall_m,porosity");
+    io::CsvWriter csv(folder.file("porosity_radial.csv"), "z_m,distance_from_wall_m,porosity");
     for (const auto& prof : dem::radial_porosity(sys.particles(), c.cavity,
                                                  c.output.porosity_heights, c.output.porosity_bin))
       for (std::size_t k = 0; k < prof.porosity.size(); ++k)
@@ -131,8 +128,8 @@ nlohmann::json run_dem_case(const io::DemCase& c, const RunOptions& options) {
   summary["wall_profile_r_z_m"] = profile;
   summary["floor_z_m"] = c.cavity.z_bottom();
   summary["top_z_m"] = c.cavity.z_top();
-  io::write_json(dir + "/summary.json", summary);
-  if (c.output.figures) draw_figures(options.source_dir, dir);
+  io::write_json(folder.file("summary.json"), summary);
+  if (c.output.figures) draw_figures(options.source_dir, folder);
   return summary;
 }
 

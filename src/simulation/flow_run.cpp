@@ -1,7 +1,6 @@
 #include "simulation/flow_run.hpp"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <Eigen/Core>
 #include <cstdlib>
@@ -15,6 +14,8 @@
 #include "io/case_file.hpp"
 #include "io/field_writers.hpp"
 #include "io/flow_config.hpp"
+#include "io/output_folder.hpp"
+#include "io/pebble_writers.hpp"
 #include "io/pvd_series.hpp"
 #include "simulation/plots.hpp"
 
@@ -36,21 +37,21 @@ std::vector<double> initial_porosity(const io::FlowCase& c, const fluid::Grid& g
   return fluid::de_klerk_porosity(grid, {c.porosity.bulk_porosity}, c.settings.pebble.diameter);
 }
 
-/// Writes every output of the run into `dir`.
-void write_outputs(const fs::path& dir, const io::FlowCase& c, const fluid::FlowSolver& solver,
+/// Writes every output of the run into `folder` (summary.json last).
+void write_outputs(io::OutputFolder& folder, const io::FlowCase& c, const fluid::FlowSolver& solver,
                    const fluid::SolveReport& report, double simulated_time, double wall_time,
                    io::PvdSeries* series, int frame) {
   const auto& g = solver.grid();
   const auto& f = solver.fields();
-  io::write_fields_csv((dir / "fields.csv").string(), g, f);
-  io::write_velocity_radial_csv((dir / "velocity_radial.csv").string(), g, f,
-                                c.output.profile_heights);
+  io::write_fields_csv(folder.file("fields.csv"), g, f);
+  io::write_velocity_radial_csv(folder.file("velocity_radial.csv"), g, f, c.output.profile_heights);
   if (series) {
     const std::string name = fmt::format("fields_{:06d}.vtr", frame);
-    io::write_fields_vtr((dir / name).string(), g, f);
+    io::write_fields_vtr(folder.file(name), g, f);
     series->add(simulated_time, name);
   }
   nlohmann::json j;
+  j["status"] = "completed";
   j["pebbles"] = 0;
   j["dem_steps"] = 0;
   j["simulated_time_s"] = simulated_time;
@@ -59,9 +60,7 @@ void write_outputs(const fs::path& dir, const io::FlowCase& c, const fluid::Flow
   j["bulk_packing_fraction"] = io::bulk_packing_fraction(g, f);
   j["max_overlap_over_radius"] = 0.0;
   j.update(io::coolant_summary_json(solver.summary(), g, report));
-  std::ofstream os(dir / "summary.json");
-  if (!os) fail("cannot write '{}'", (dir / "summary.json").string());
-  os << j.dump(2) << '\n';
+  io::write_json(folder.file("summary.json"), j);
 }
 
 }  // namespace
@@ -73,26 +72,19 @@ int run_flow_case(const std::string& case_path, const std::string& output_dir, i
   const io::FlowCase c = io::read_flow_case(file.root());
   file.reject_unknown_keys();
   if (threads > 0) Eigen::setNbThreads(threads);
-  const fs::path out =
-      output_dir.empty() ? fs::path("results") / fs::path(case_path).stem() : fs::path(output_dir);
-  if (fs::exists(out) &&
-      (!fs::is_directory(out) || (!fs::is_empty(out) && !fs::exists(out / "summary.json"))))
-    fail("output folder '{}' exists and is not a pebsim result; choose another --output",
-         out.string());
-
   // 2. Build the grid and solver, set the porosity.
   fluid::FlowSolver solver(fluid::Grid(c.cavity, c.grid), c.settings);
   solver.set_porosity(initial_porosity(c, solver.grid()));
 
-  // 3. Write into a temporary folder; rename at the end so a failure leaves nothing partial.
-  const fs::path tmp =
-      out.parent_path() / fmt::format(".{}.tmp-{}", out.filename().string(), getpid());
-  if (!out.parent_path().empty()) fs::create_directories(out.parent_path());
-  fs::remove_all(tmp);
-  fs::create_directories(tmp / "figures");
+  // 3. Write into the output folder (the earlier result there goes first; summary.json last).
+  io::OutputFolder folder(output_dir.empty()
+                              ? (fs::path("results") / fs::path(case_path).stem()).string()
+                              : output_dir);
+  const fs::path& out = folder.path();
+  folder.clear_previous();
   try {
     std::unique_ptr<io::PvdSeries> series;
-    if (c.output.vtk) series = std::make_unique<io::PvdSeries>((tmp / "fields.pvd").string());
+    if (c.output.vtk) series = std::make_unique<io::PvdSeries>(folder.file("fields.pvd"));
     fluid::SolveReport report;
     double time = 0.0;
     int frame = 0;
@@ -105,17 +97,15 @@ int run_flow_case(const std::string& case_path, const std::string& output_dir, i
         if (series && c.control.write_every > 0 && n % c.control.write_every == 0 &&
             n < c.control.steps) {
           const std::string name = fmt::format("fields_{:06d}.vtr", frame++);
-          io::write_fields_vtr((tmp / name).string(), solver.grid(), solver.fields());
+          io::write_fields_vtr(folder.file(name), solver.grid(), solver.fields());
           series->add(time, name);
         }
       }
     }
-    write_outputs(tmp, c, solver, report, time, timer.seconds(), series.get(), frame);
+    write_outputs(folder, c, solver, report, time, timer.seconds(), series.get(), frame);
     if (c.output.figures)
-      draw_figures(find_source_dir("", "/proc/self/exe"), tmp.string(), "plot_flow.py");
+      draw_figures(find_source_dir("", "/proc/self/exe"), folder, "plot_flow.py");
     const auto s = solver.summary();
-    fs::remove_all(out);
-    fs::rename(tmp, out);
     fmt::print(
         "pebsim flow: {} x {} cells (dr = {:.4f} m, dz = {:.4f} m), {} flow + {} energy "
         "iterations, {:.2f} s\n",
@@ -126,9 +116,12 @@ int run_flow_case(const std::string& case_path, const std::string& output_dir, i
         "energy balance error {:.2e}\n  results in {}\n",
         s.pressure_drop_pa, s.frictional_pressure_drop_pa, s.outlet_mixed_temperature_k,
         s.max_solid_temperature_k, s.energy_balance_relative_error, out.string());
-  } catch (...) {
-    std::error_code ec;
-    fs::remove_all(tmp, ec);
+  } catch (const Error& e) {
+    nlohmann::json j;
+    j["status"] = "failed";
+    j["error"] = e.what();
+    j["wall_time_s"] = timer.seconds();
+    io::write_json(folder.file("summary.json"), j);
     throw;
   }
   return 0;

@@ -24,15 +24,19 @@ std::string find_source_dir(const std::string& hint, const std::string& executab
   return "";
 }
 
-void draw_figures(const std::string& source_dir, const std::string& output_dir,
+void draw_figures(const std::string& source_dir, io::OutputFolder& folder,
                   const std::string& script_name) {
   const fs::path script = fs::path(source_dir) / "tools" / script_name;
   if (source_dir.empty() || !fs::exists(script)) {
     spdlog::warn("tools/{} not found: no figures drawn (the data files are complete)", script_name);
     return;
   }
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + output_dir + "'";
+  folder.subfolder("figures");
+  const auto before = folder.list("figures");
+  const std::string cmd =
+      "/usr/bin/python3 '" + script.string() + "' '" + folder.path().string() + "'";
   const int rc = std::system(cmd.c_str());
+  folder.adopt_new_files("figures", before);
   if (rc != 0)
     spdlog::warn(
         "figure script failed (exit {}): is python3-matplotlib installed? Data files are "

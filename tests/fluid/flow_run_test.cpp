@@ -91,7 +91,7 @@ TEST(FlowRun, MiniCasesWriteTheSpecOutputs) {
   }
 }
 
-TEST(FlowRun, FailedRunLeavesNothingBehind) {
+TEST(FlowRun, FailedRunRecordsTheErrorAndNothingElse) {
   const fs::path dir = scratch("failed");
   fs::create_directories(dir);
   const fs::path c = dir / "diverge.toml";
@@ -99,9 +99,14 @@ TEST(FlowRun, FailedRunLeavesNothingBehind) {
                       "tolerance = 1e-15\n";
   const fs::path out = dir / "out";
   EXPECT_THROW(simulation::run_flow_case(c.string(), out.string(), 1), Error);
-  EXPECT_FALSE(fs::exists(out));
+  // The same policy as the other run kinds: summary.json records the failure; no field file
+  // looks like a result, and nothing is left beside the output folder.
+  const auto j = nlohmann::json::parse(read(out / "summary.json"));
+  EXPECT_EQ(j["status"], "failed");
+  EXPECT_NE(j["error"].get<std::string>().find("max_iterations"), std::string::npos) << j;
+  EXPECT_FALSE(fs::exists(out / "fields.csv"));
   int entries = 0;
-  for (const auto& e : fs::directory_iterator(dir)) entries += e.path() != c;
+  for (const auto& e : fs::directory_iterator(dir)) entries += e.path() != c && e.path() != out;
   EXPECT_EQ(entries, 0);
   fs::remove_all(dir);
 }
