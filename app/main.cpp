@@ -68,7 +68,10 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("[%l] %v");
 
   try {
-    if (flow->parsed()) return pebsim::simulation::run_flow_case(case_path, flow_output, threads);
+    if (flow->parsed()) {
+      pebsim::simulation::run_flow_case(case_path, flow_output, threads);
+      return 0;
+    }
     // 2. Read and validate the case before anything is written.
     pebsim::io::CaseFile file(case_path);
     pebsim::simulation::RunOptions options;
@@ -84,17 +87,17 @@ int main(int argc, char** argv) {
       // 3a. A coupled DEM-CFD-thermal run (it validates the whole case before writing).
       pebsim::simulation::install_stop_handler();
       const auto summary = pebsim::simulation::run_coupled_case(file, options, restart);
-      fmt::print(
-          "\n{} pebbles, {} DEM steps, {:.3f} s simulated in {:.1f} s wall; outlet {:.2f} K, "
-          "max T_s {:.2f} K, pressure drop {:.0f} Pa\n",
-          summary["pebbles"].get<long>(), summary["dem_steps"].get<long>(),
-          summary["simulated_time_s"].get<double>(), summary["wall_time_s"].get<double>(),
-          summary["outlet_mixed_temperature_k"].get<double>(),
-          summary["max_solid_temperature_k"].get<double>(),
-          summary["pressure_drop_pa"].get<double>());
-      fmt::print("results in {}/ (summary.json, fields.csv, pebbles.csv, *.pvd, figures/)\n",
+      fmt::print("\n{} pebbles, {} DEM steps, {:.3f} s simulated in {:.1f} s wall",
+                 summary.bed->pebbles, summary.bed->dem_steps, summary.simulated_time_s,
+                 summary.wall_time_s);
+      if (summary.coolant)
+        fmt::print("; outlet {:.2f} K, max pebble surface {:.2f} K, pressure drop {:.0f} Pa",
+                   summary.coolant->flow.outlet_mixed_temperature_k,
+                   summary.coolant->max_pebble_surface_temperature_k,
+                   summary.coolant->flow.pressure_drop_pa);
+      fmt::print("\nresults in {}/ (summary.json, fields.csv, pebbles.csv, *.pvd, figures/)\n",
                  options.output_dir);
-      return summary["status"] == "interrupted" ? 130 : 0;
+      return summary.status == pebsim::io::RunStatus::interrupted ? 130 : 0;
     }
     if (!restart.empty())
       throw pebsim::Error("--restart resumes coupled runs (cases with a [coupling] table) only");
@@ -108,17 +111,16 @@ int main(int argc, char** argv) {
     pebsim::simulation::install_stop_handler();
     const auto summary = pebsim::simulation::run_dem_case(c, options);
     // 4. Where the results are.
+    const pebsim::io::BedSummary& bed = *summary.bed;
     fmt::print(
         "\n{} pebbles, {} steps, {:.3f} s simulated in {:.1f} s wall ({:.3g} particle-steps/s)\n",
-        summary["pebbles"].get<long>(), summary["dem_steps"].get<long>(),
-        summary["simulated_time_s"].get<double>(), summary["wall_time_s"].get<double>(),
-        summary["particle_steps_per_second"].get<double>());
+        bed.pebbles, bed.dem_steps, summary.simulated_time_s, summary.wall_time_s,
+        bed.particle_steps_per_second);
     fmt::print("bulk packing fraction {:.4f}, max overlap / radius {:.4f}\n",
-               summary["bulk_packing_fraction"].get<double>(),
-               summary["max_overlap_over_radius"].get<double>());
+               bed.bulk_packing_fraction, bed.max_overlap_over_radius);
     fmt::print("results in {}/ (summary.json, pebbles.csv, pebbles.pvd, dem_log.csv, figures/)\n",
                options.output_dir);
-    return summary["status"] == "interrupted" ? 130 : 0;
+    return summary.status == pebsim::io::RunStatus::interrupted ? 130 : 0;
   } catch (const pebsim::Error& e) {
     fmt::print(stderr, "pebsim: error: {}\n", e.what());
     return 2;

@@ -128,8 +128,6 @@ def main(d):
         o = np.argsort(z)
         z, p = z[o], p[o]
         rho_g = 1950.0 * 9.81
-        if "hydrostatic_pressure_drop_pa" in summary and summary.get("top_z_m", None) is not None:
-            pass
         top = summary.get("cavity_top_z_m", z[-1])
         bottom = summary.get("floor_z_m", z[0])
         if "hydrostatic_pressure_drop_pa" in summary:

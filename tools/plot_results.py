@@ -55,7 +55,7 @@ def side_view(out, summary, figdir):
             ax.plot(s * prof[:, 0], prof[:, 1], "k-", lw=1.5)
         rmax = prof[:, 0].max()
         ax.plot([-rmax, rmax], [summary["floor_z_m"]] * 2, "k-", lw=1.5)
-        top = summary["top_z_m"]
+        top = summary.get("cavity_top_z_m", summary.get("top_z_m"))
         rtop = prof[-1, 0]
         ax.plot([-rtop, rtop], [top, top], "k--", lw=1.0)
         ax.set_xlim(-1.05 * rmax, 1.05 * rmax)

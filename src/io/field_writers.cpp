@@ -88,41 +88,4 @@ void write_fields_vtr(const std::string& path, const fluid::Grid& g, const fluid
   os << "</DataArray>\n      </CellData>\n    </Piece>\n  </RectilinearGrid>\n</VTKFile>\n";
 }
 
-nlohmann::json coolant_summary_json(const fluid::FlowSummary& s, const fluid::Grid& g,
-                                    const fluid::SolveReport& r) {
-  nlohmann::json j;
-  j["mass_flow_kg_s"] = s.mass_flow_kg_s;
-  j["pressure_drop_pa"] = s.pressure_drop_pa;
-  j["frictional_pressure_drop_pa"] = s.frictional_pressure_drop_pa;
-  j["hydrostatic_pressure_drop_pa"] = s.hydrostatic_pressure_drop_pa;
-  j["active_core_frictional_pressure_drop_pa"] = s.active_core_frictional_pressure_drop_pa;
-  j["power_w"] = s.power_w;
-  j["wall_heat_loss_w"] = s.wall_heat_loss_w;
-  j["inlet_temperature_k"] = s.inlet_temperature_k;
-  j["outlet_mixed_temperature_k"] = s.outlet_mixed_temperature_k;
-  j["energy_balance_relative_error"] = s.energy_balance_relative_error;
-  j["max_solid_temperature_k"] = s.max_solid_temperature_k;
-  j["max_fluid_temperature_k"] = s.max_fluid_temperature_k;
-  j["max_solid_minus_fluid_k"] = s.max_solid_minus_fluid_k;
-  j["max_cell_mass_imbalance"] = s.max_cell_mass_imbalance;
-  j["grid_radial_cells"] = g.nr();
-  j["grid_axial_cells"] = g.nz();
-  j["grid_dr_m"] = g.dr();
-  j["grid_dz_m"] = g.dz();
-  j["solver_converged"] = r.converged;
-  j["solver_flow_iterations"] = r.flow_iterations;
-  j["solver_energy_iterations"] = r.energy_iterations;
-  j["solver_velocity_residual"] = r.last.velocity_change;
-  j["solver_mass_residual"] = r.last.mass_imbalance;
-  j["solver_temperature_residual_k"] = r.last.temperature_change;
-  return j;
-}
-
-double bulk_packing_fraction(const fluid::Grid& g, const fluid::Fields& f) {
-  double solid = 0.0, volume = 0.0;
-  for (int c = 0; c < g.cell_count(); ++c)
-    if (g.active(c)) solid += (1.0 - f.porosity[c]) * g.volume(c), volume += g.volume(c);
-  return volume > 0.0 ? solid / volume : 0.0;
-}
-
 }  // namespace pebsim::io

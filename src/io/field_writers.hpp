@@ -1,7 +1,6 @@
 #pragma once
 /// Writers of the coolant fields (SPEC section 5): fields.csv, velocity_radial.csv, VTK
-/// rectilinear grids (.vtr, cell data, x = r, z = z) and the coolant keys of summary.json.
-#include <nlohmann/json.hpp>
+/// rectilinear grids (.vtr, cell data, x = r, z = z).
 #include <string>
 #include <vector>
 
@@ -21,12 +20,5 @@ void write_velocity_radial_csv(const std::string& path, const fluid::Grid& grid,
 
 /// The r-z fields as a VTK RectilinearGrid (x = r, y = 0, z = z) with cell data.
 void write_fields_vtr(const std::string& path, const fluid::Grid& grid, const fluid::Fields& f);
-
-/// The SPEC's coolant keys of summary.json, plus the grid spacing and the convergence report.
-nlohmann::json coolant_summary_json(const fluid::FlowSummary& s, const fluid::Grid& grid,
-                                    const fluid::SolveReport& report);
-
-/// Volume-weighted pebble fraction 1 - eps over the active cells.
-double bulk_packing_fraction(const fluid::Grid& grid, const fluid::Fields& f);
 
 }  // namespace pebsim::io

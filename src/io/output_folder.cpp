@@ -57,8 +57,8 @@ std::vector<std::string> old_result_entries(const fs::path& dir) {
       "pebbles_[0-9]{6}\\.vtp|fields_[0-9]{6}\\.vtr|checkpoint\\.(dem|coupling|json)");
   static const std::regex figure(
       "bed_side_view|porosity_radial|kinetic_energy|porosity_map|temperatures|pressure_axis|"
-      "velocity_radial|convergence|porosity|u_z|pressure|fluid_temperature|solid_temperature|"
-      "solid_minus_fluid");
+      "velocity_radial|convergence|velocity_axial_map|pressure_map|fluid_temperature_map|"
+      "solid_temperature_map|solid_minus_fluid_map");
   std::vector<std::string> entries;
   std::error_code ec;
   for (const auto& e : fs::directory_iterator(dir, ec)) {

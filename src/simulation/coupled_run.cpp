@@ -196,7 +196,7 @@ std::string check_coupled_case(const io::CaseFile& file) {
              k.coupling.settings.exchange_interval, grid.nr(), grid.nz());
 }
 
-nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& options,
+io::RunSummary run_coupled_case(const io::CaseFile& file, const RunOptions& options,
                                 const std::string& restart_dir) {
   Timer wall;
   // 1. Read and validate the whole case (and the checkpoint) before anything is written.
@@ -247,12 +247,11 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
                     "frictional_pressure_drop_pa,outlet_mixed_temperature_k,"
                     "max_solid_temperature_k,flow_iterations,exchange_wall_time_s,clamped_cells,"
                     "solid_volume_relative_error");
-  nlohmann::json summary;
-  summary["case"] = c.name;
-  summary["case_file"] = file.path();
-  summary["threads"] = threads;
-  summary["status"] = "running";
-  summary["restarted_from"] = restart_dir;
+  io::RunSummary summary;
+  summary.kind = io::RunKind::coupled;
+  summary.case_name = c.name;
+  summary.case_file = file.path();
+  summary.threads = threads;
 
   coupling::ExchangeReport last;
   double dem_seconds = 0.0, exchange_seconds = 0.0;
@@ -309,13 +308,14 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
   };
 
   Progress progress(c.name, max_steps);
-  std::string status = "running", phase_name = "fill";
+  io::RunStatus status = io::RunStatus::running;
+  std::string phase_name = "fill";
   bool converged = false;
   try {
     // 3. Fill, pack and converge: DEM steps with an exchange every N steps.
     while (true) {
       if (stop_requested() || (cs.stop_at_step > 0 && sys.steps() >= cs.stop_at_step)) {
-        status = "interrupted";
+        status = io::RunStatus::interrupted;
         break;
       }
       if (st.phase == Phase::fill && sys.steps() >= st.next_insert_step) insert_batch();
@@ -333,7 +333,7 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
         if (st.phase == Phase::pack) {
           if (transient) {
             if (sys.time() >= cs.end_time - 1e-12) {
-              status = "completed", converged = true;
+              status = io::RunStatus::completed, converged = true;
               break;
             }
           } else {
@@ -346,28 +346,29 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
                               last.pressure_drop_change < cs.pressure_tolerance;
             st.calm_exchanges = calm ? st.calm_exchanges + 1 : 0;
             if (st.calm_exchanges >= cs.converged_exchanges) {
-              status = "completed", converged = true;
+              status = io::RunStatus::completed, converged = true;
               break;
             }
           }
         }
       }
       if (sys.steps() >= max_steps) {
-        status = st.phase == Phase::fill ? "failed" : "not_converged";
+        status = st.phase == Phase::fill ? io::RunStatus::failed : io::RunStatus::not_converged;
         break;
       }
     }
     progress.finish();
   } catch (const Error& e) {
-    summary["status"] = "failed";
-    summary["error"] = e.what();
-    summary["failed_in_phase"] = phase_name;
-    summary["simulated_time_s"] = sys.time();
-    summary["dem_steps"] = sys.steps();
-    io::write_json(folder.file("summary.json"), summary);
+    summary.status = io::RunStatus::failed;
+    summary.error = e.what();
+    summary.failed_in_phase = phase_name;
+    summary.simulated_time_s = sys.time();
+    summary.wall_time_s = wall.seconds();
+    summary.bed = io::bed_summary(sys, c.cavity, c.pebble.radius, summary.wall_time_s);
+    io::write_summary(folder.file("summary.json"), summary);
     throw;
   }
-  if (status == "completed") st.phase = Phase::done;
+  if (status == io::RunStatus::completed) st.phase = Phase::done;
   write_checkpoint(dir, sys, coupler, st, file.path());
 
   // 4. Results: fields, profiles, pebbles with temperatures, figures, summary.
@@ -383,93 +384,38 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
                                   k.coupling.profile_heights);
     if (sys.time() > last_field_vtk) write_field_frame();
   }
-  out.log(sys);
-  out.vtk(sys, temperature);
-  io::write_pebbles_csv(folder.file("pebbles.csv"), P, temperature);
-  {
-    io::CsvWriter csv(folder.file("porosity_radial.csv"), "z_m,distance_from_wall_m,porosity");
-    for (const auto& prof :
-         dem::radial_porosity(P, c.cavity, c.output.porosity_heights, c.output.porosity_bin))
-      for (std::size_t i = 0; i < prof.porosity.size(); ++i)
-        csv.row({prof.z, prof.distance_from_wall[i], prof.porosity[i]});
-  }
-  const auto cst = sys.contact_stats();
-  const double seconds = wall.seconds();
-  double z_top = -1e300, z_bottom = 1e300, t_max = 0.0;
-  for (std::size_t i = 0; i < P.size(); ++i) {
-    z_top = std::max(z_top, P.position[i].z + P.radius[i]);
-    z_bottom = std::min(z_bottom, P.position[i].z - P.radius[i]);
-  }
-  for (double t : temperature) t_max = std::max(t_max, t);
-  summary["status"] = status;
-  summary["pebbles"] = P.size();
-  summary["dem_steps"] = sys.steps();
-  summary["time_step_s"] = sys.time_step();
-  summary["rayleigh_time_step_s"] = sys.rayleigh_step();
-  summary["simulated_time_s"] = sys.time();
-  summary["wall_time_s"] = seconds;
-  summary["dem_wall_time_s"] = dem_seconds;
-  summary["exchange_wall_time_s"] = exchange_seconds;
-  summary["particle_steps_per_second"] =
-      dem_seconds > 0 ? static_cast<double>(P.size()) * static_cast<double>(sys.steps()) / seconds
-                      : 0.0;
-  summary["kinetic_energy_per_pebble_j"] = ke_per_pebble();
-  // Away from the walls by 6 r (3 d), or a quarter of the cavity radius in small cores.
-  summary["bulk_packing_fraction"] = dem::bulk_packing_fraction(
-      P, c.cavity, std::min(6.0 * c.pebble.radius, 0.25 * c.cavity.side().r_max()));
-  summary["max_overlap_over_radius"] = cst.max_overlap_over_radius;
-  summary["mean_coordination_number"] = cst.mean_coordination;
-  summary["pebbles_outside_cavity"] = dem::pebbles_outside(P, c.cavity);
-  summary["pebble_radius_m"] = c.pebble.radius;
-  summary["bed_top_z_m"] = P.size() == 0 ? 0.0 : z_top;
-  summary["bed_bottom_z_m"] = P.size() == 0 ? 0.0 : z_bottom;
-  summary["cavity_top_z_m"] = c.cavity.z_top();
-  summary["floor_z_m"] = c.cavity.z_bottom();
-  nlohmann::json profile = nlohmann::json::array();
-  for (const auto& pt : c.cavity.side().points()) profile.push_back({pt.r, pt.z});
-  summary["wall_profile_r_z_m"] = profile;
-  summary["max_pebble_temperature_k"] = t_max;
-  nlohmann::json cj;
-  cj["mode"] = transient ? "transient" : "steady";
-  cj["exchange_interval_steps"] = N;
-  cj["exchanges"] = coupler.exchanges();
-  cj["converged"] = converged;
-  cj["converged_exchanges_required"] = cs.converged_exchanges;
-  cj["kinetic_energy_tolerance_j"] = ke_tol;
-  cj["porosity_tolerance"] = cs.porosity_tolerance;
-  cj["temperature_tolerance_k"] = cs.temperature_tolerance;
-  cj["pressure_tolerance"] = cs.pressure_tolerance;
-  cj["last_max_porosity_change"] = last.max_porosity_change;
-  cj["last_max_solid_temperature_change_k"] = last.max_temperature_change;
-  cj["last_pressure_drop_change"] = last.pressure_drop_change;
-  cj["solid_volume_relative_error"] = last.solid_volume_relative_error;
-  cj["clamped_cells"] = last.clamped_cells;
-  cj["force_interpolation"] = "exact-volume weights (cell_map)";
-  if (transient) cj["end_time_s"] = cs.end_time;
-  summary["coupling"] = cj;
-  if (coupler.has_fields()) {
-    summary.update(
-        io::coolant_summary_json(coupler.solver().summary(), coupler.grid(), last.solve));
-    // Cells without pebbles carry max_porosity's token solid (and its share of the power): the
-    // solid maxima are taken over cells with a solid fraction of at least 5 %.
-    const auto now = coupling::map_pebbles(coupler.grid(), P, cs.min_porosity, cs.max_porosity);
-    const auto& f = coupler.solver().fields();
-    double ts = 0.0, dts = -1e300;
-    for (int cell = 0; cell < coupler.grid().cell_count(); ++cell)
-      if (coupler.grid().active(cell) && now.solid_fraction[cell] >= 0.05) {
-        ts = std::max(ts, f.solid_temperature[cell]);
-        dts = std::max(dts, f.solid_temperature[cell] - f.fluid_temperature[cell]);
-      }
-    summary["solver_max_solid_temperature_k"] = summary["max_solid_temperature_k"];
-    summary["solver_max_solid_minus_fluid_k"] = summary["max_solid_minus_fluid_k"];
-    summary["max_solid_temperature_k"] = ts;
-    summary["max_solid_minus_fluid_k"] = dts;
-  }
-  io::write_json(folder.file("summary.json"), summary);
-  if (c.output.figures)
-    draw_figures(find_source_dir(options.source_dir, "/proc/self/exe"), folder, "plot_coupled.py");
-  if (status == "not_converged")
-    fail(
+  out.final_state(sys, c.cavity, temperature);
+  summary.status = status;
+  summary.simulated_time_s = sys.time();
+  summary.wall_time_s = wall.seconds();
+  summary.bed = io::bed_summary(sys, c.cavity, c.pebble.radius, summary.wall_time_s);
+  summary.cavity = io::cavity_summary(c.cavity);
+  io::CouplingSummary cj;
+  cj.mode = transient ? "transient" : "steady";
+  cj.exchange_interval_steps = N;
+  cj.exchanges = coupler.exchanges();
+  cj.converged = converged;
+  cj.converged_exchanges_required = cs.converged_exchanges;
+  cj.kinetic_energy_tolerance_j = ke_tol;
+  cj.porosity_tolerance = cs.porosity_tolerance;
+  cj.temperature_tolerance_k = cs.temperature_tolerance;
+  cj.pressure_tolerance = cs.pressure_tolerance;
+  cj.last_max_porosity_change = last.max_porosity_change;
+  cj.last_max_solid_temperature_change_k = last.max_temperature_change;
+  cj.last_pressure_drop_change = last.pressure_drop_change;
+  cj.solid_volume_relative_error = last.solid_volume_relative_error;
+  cj.clamped_cells = last.clamped_cells;
+  if (transient) cj.end_time_s = cs.end_time;
+  for (double t : temperature)
+    cj.max_interpolated_pebble_surface_temperature_k =
+        std::max(cj.max_interpolated_pebble_surface_temperature_k, t);
+  cj.dem_wall_time_s = dem_seconds;
+  cj.exchange_wall_time_s = exchange_seconds;
+  cj.restarted_from = restart_dir;
+  summary.coupling = cj;
+  if (coupler.has_fields()) summary.coolant = io::coolant_summary(coupler.solver(), last.solve);
+  if (status == io::RunStatus::not_converged)
+    summary.error = fmt::format(
         "the coupled steady state was not reached by dem.settle.max_time = {} s: kinetic energy "
         "per pebble {:.3g} J (tolerance {:.3g}), last max porosity change {:.3g} (tolerance "
         "{:.3g}), T_s change {:.3g} K (tolerance {:.3g}), pressure-drop change {:.3g} (tolerance "
@@ -478,9 +424,16 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
         c.settle.max_time, ke_per_pebble(), ke_tol, last.max_porosity_change, cs.porosity_tolerance,
         last.max_temperature_change, cs.temperature_tolerance, last.pressure_drop_change,
         cs.pressure_tolerance, dir.string());
-  if (status == "failed")
-    fail("dem.settle.max_time = {} s reached while still inserting ({} of {} pebbles in)",
-         c.settle.max_time, P.size(), c.pebble_count);
+  if (status == io::RunStatus::failed) {
+    summary.failed_in_phase = "fill";
+    summary.error = fmt::format(
+        "dem.settle.max_time = {} s reached while still inserting ({} of {} pebbles in)",
+        c.settle.max_time, P.size(), c.pebble_count);
+  }
+  io::write_summary(folder.file("summary.json"), summary);
+  if (c.output.figures)
+    draw_figures(find_source_dir(options.source_dir, "/proc/self/exe"), folder, "plot_coupled.py");
+  if (!summary.error.empty()) throw Error(summary.error);
   return summary;
 }
 

@@ -1,6 +1,5 @@
 #pragma once
 /// The tightly coupled DEM-CFD-thermal run of a case with a [coupling] table (docs/coupling.md).
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "io/case_file.hpp"
@@ -23,7 +22,7 @@ std::string check_coupled_case(const io::CaseFile& file);
 /// SIGINT/SIGTERM (stop_requested()) or [coupling] stop_at_step: writes a checkpoint and the
 /// current results and returns with status "interrupted". A steady run that does not converge
 /// by dem.settle.max_time writes its results (status "not_converged") and throws pebsim::Error.
-nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& options,
+io::RunSummary run_coupled_case(const io::CaseFile& file, const RunOptions& options,
                                 const std::string& restart_dir);
 
 }  // namespace pebsim::simulation

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.hpp"
+#include "dem/porosity_profile.hpp"
 
 namespace pebsim::simulation {
 
@@ -28,6 +29,18 @@ void DemOutputs::vtk(const dem::DemSystem& sys, const std::vector<double>& tempe
   io::write_pebbles_vtp(folder_.file(name), sys.particles(), extra);
   series_.add(sys.time(), name);
   last_vtk_time_ = sys.time();
+}
+
+void DemOutputs::final_state(const dem::DemSystem& sys, const geometry::Cavity& cavity,
+                             const std::vector<double>& temperature) {
+  log(sys);
+  vtk(sys, temperature);
+  io::write_pebbles_csv(folder_.file("pebbles.csv"), sys.particles(), temperature);
+  io::CsvWriter csv(folder_.file("porosity_radial.csv"), "z_m,distance_from_wall_m,porosity");
+  for (const auto& prof :
+       dem::radial_porosity(sys.particles(), cavity, cfg_.porosity_heights, cfg_.porosity_bin))
+    for (std::size_t k = 0; k < prof.porosity.size(); ++k)
+      csv.row({prof.z, prof.distance_from_wall[k], prof.porosity[k]});
 }
 
 void DemOutputs::maybe(const dem::DemSystem& sys, const std::vector<double>& temperature) {

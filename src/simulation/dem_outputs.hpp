@@ -19,6 +19,10 @@ class DemOutputs {
   void log(const dem::DemSystem& sys);
   /// One pebbles_NNNNNN.vtp, added to pebbles.pvd; `temperature` per pebble may be empty.
   void vtk(const dem::DemSystem& sys, const std::vector<double>& temperature = {});
+  /// The final state: a log row, a VTK frame, pebbles.csv and porosity_radial.csv (the
+  /// [output] porosity_heights and bin); `temperature` per pebble may be empty.
+  void final_state(const dem::DemSystem& sys, const geometry::Cavity& cavity,
+                   const std::vector<double>& temperature = {});
   /// Log and VTK when their intervals have passed.
   void maybe(const dem::DemSystem& sys, const std::vector<double>& temperature = {});
 

@@ -9,8 +9,6 @@
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "core/timer.hpp"
-#include "dem/bed_statistics.hpp"
-#include "dem/porosity_profile.hpp"
 #include "io/pebble_writers.hpp"
 #include "simulation/dem_outputs.hpp"
 #include "simulation/dem_stages.hpp"
@@ -18,15 +16,15 @@
 
 namespace pebsim::simulation {
 
-nlohmann::json run_dem_case(const io::DemCase& c, const RunOptions& options) {
+io::RunSummary run_dem_case(const io::DemCase& c, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
   const int threads = omp_get_max_threads();
   Timer wall;
-  nlohmann::json summary;
-  summary["case"] = c.name;
-  summary["case_file"] = c.path;
-  summary["threads"] = threads;
-  summary["status"] = "running";
+  io::RunSummary summary;
+  summary.kind = io::RunKind::dem;
+  summary.case_name = c.name;
+  summary.case_file = c.path;
+  summary.threads = threads;
 
   dem::DemSystem sys(c.cavity, c.dem);
   io::OutputFolder folder(options.output_dir);
@@ -34,7 +32,6 @@ nlohmann::json run_dem_case(const io::DemCase& c, const RunOptions& options) {
   DemOutputs out(folder, c.output);
   std::mt19937_64 rng(c.insertion.seed);
   std::int64_t settled_step = -1;
-  double dense_rate = 0.0;
   std::string phase = "fill";
   const auto max_steps = static_cast<std::int64_t>(std::ceil(c.settle.max_time / c.dem.time_step));
   Progress progress(c.name, max_steps);
@@ -72,63 +69,37 @@ nlohmann::json run_dem_case(const io::DemCase& c, const RunOptions& options) {
       phase = "dense";
       Timer t;
       for (std::int64_t k = 0; k < c.settle.dense_phase_steps && !stop_requested(); ++k) sys.step();
-      const double s = t.seconds();
-      dense_rate = static_cast<double>(sys.particles().size()) * c.settle.dense_phase_steps / s;
-      summary["dense_phase_steps"] = c.settle.dense_phase_steps;
-      summary["dense_phase_wall_time_s"] = s;
-      summary["dense_phase_particle_steps_per_second"] = dense_rate;
+      io::DensePhaseSummary d;
+      d.steps = c.settle.dense_phase_steps;
+      d.wall_time_s = t.seconds();
+      d.particle_steps_per_second = static_cast<double>(sys.particles().size()) *
+                                    static_cast<double>(d.steps) / d.wall_time_s;
+      summary.dense_phase = d;
       spdlog::info("dense phase: {} steps in {:.2f} s = {:.3g} particle-steps/s on {} threads",
-                   c.settle.dense_phase_steps, s, dense_rate, threads);
+                   d.steps, d.wall_time_s, d.particle_steps_per_second, threads);
     }
     phase = "done";
   } catch (const Error& e) {
-    summary["status"] = "failed";
-    summary["error"] = e.what();
-    summary["failed_in_phase"] = phase;
-    summary["simulated_time_s"] = sys.time();
-    summary["dem_steps"] = sys.steps();
-    io::write_json(folder.file("summary.json"), summary);
+    summary.status = io::RunStatus::failed;
+    summary.error = e.what();
+    summary.failed_in_phase = phase;
+    summary.simulated_time_s = sys.time();
+    summary.wall_time_s = wall.seconds();
+    summary.bed = io::bed_summary(sys, c.cavity, c.pebble.radius, summary.wall_time_s);
+    io::write_summary(folder.file("summary.json"), summary);
     throw;
   }
 
   // 4. Results.
-  out.log(sys);
-  out.vtk(sys);
-  io::write_pebbles_csv(folder.file("pebbles.csv"), sys.particles(), {});
-  {
-    io::CsvWriter csv(folder.file("porosity_radial.csv"), "z_m,distance_from_wall_m,porosity");
-    for (const auto& prof : dem::radial_porosity(sys.particles(), c.cavity,
-                                                 c.output.porosity_heights, c.output.porosity_bin))
-      for (std::size_t k = 0; k < prof.porosity.size(); ++k)
-        csv.row({prof.z, prof.distance_from_wall[k], prof.porosity[k]});
-  }
-  const auto st = sys.contact_stats();
-  const double seconds = wall.seconds();
-  summary["status"] = stop_requested() ? "interrupted" : "completed";
-  summary["pebbles"] = sys.particles().size();
-  summary["dem_steps"] = sys.steps();
-  summary["time_step_s"] = sys.time_step();
-  summary["rayleigh_time_step_s"] = sys.rayleigh_step();
-  summary["simulated_time_s"] = sys.time();
-  summary["wall_time_s"] = seconds;
-  summary["particle_steps_per_second"] =
-      seconds > 0 ? static_cast<double>(sys.particles().size()) * sys.steps() / seconds : 0.0;
-  summary["settled"] = settled_step >= 0;
-  summary["kinetic_energy_per_pebble_j"] =
-      sys.energy().kinetic() / std::max<std::size_t>(1, sys.particles().size());
-  summary["bulk_packing_fraction"] =
-      dem::bulk_packing_fraction(sys.particles(), c.cavity, 6.0 * c.pebble.radius);
-  summary["max_overlap_over_radius"] = st.max_overlap_over_radius;
-  summary["mean_coordination_number"] = st.mean_coordination;
-  summary["pebbles_outside_cavity"] = dem::pebbles_outside(sys.particles(), c.cavity);
-  summary["memory_bytes_per_pebble"] = sys.memory_bytes_per_pebble();
-  summary["pebble_radius_m"] = c.pebble.radius;
-  nlohmann::json profile = nlohmann::json::array();
-  for (const auto& pt : c.cavity.side().points()) profile.push_back({pt.r, pt.z});
-  summary["wall_profile_r_z_m"] = profile;
-  summary["floor_z_m"] = c.cavity.z_bottom();
-  summary["top_z_m"] = c.cavity.z_top();
-  io::write_json(folder.file("summary.json"), summary);
+  out.final_state(sys, c.cavity);
+  summary.status = stop_requested() ? io::RunStatus::interrupted : io::RunStatus::completed;
+  summary.simulated_time_s = sys.time();
+  summary.wall_time_s = wall.seconds();
+  summary.bed = io::bed_summary(sys, c.cavity, c.pebble.radius, summary.wall_time_s);
+  summary.bed->settled = settled_step >= 0;
+  summary.bed->memory_bytes_per_pebble = sys.memory_bytes_per_pebble();
+  summary.cavity = io::cavity_summary(c.cavity);
+  io::write_summary(folder.file("summary.json"), summary);
   if (c.output.figures) draw_figures(options.source_dir, folder);
   return summary;
 }

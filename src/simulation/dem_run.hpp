@@ -1,9 +1,9 @@
 #pragma once
 /// A DEM run: fill the cavity, settle the bed, optionally time a dense phase, write the results.
-#include <nlohmann/json.hpp>
 #include <string>
 
 #include "io/dem_case.hpp"
+#include "io/run_summary.hpp"
 #include "simulation/dem_stages.hpp"
 
 namespace pebsim::simulation {
@@ -18,6 +18,6 @@ struct RunOptions {
 /// Runs the case and writes SPEC section 5's DEM outputs into options.output_dir. Returns the
 /// summary. On an error mid-run the files written so far stay, summary.json records the error,
 /// and the pebsim::Error is rethrown.
-nlohmann::json run_dem_case(const io::DemCase& c, const RunOptions& options);
+io::RunSummary run_dem_case(const io::DemCase& c, const RunOptions& options);
 
 }  // namespace pebsim::simulation

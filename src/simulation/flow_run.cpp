@@ -17,6 +17,7 @@
 #include "io/output_folder.hpp"
 #include "io/pebble_writers.hpp"
 #include "io/pvd_series.hpp"
+#include "io/run_summary.hpp"
 #include "simulation/plots.hpp"
 
 namespace pebsim::simulation {
@@ -37,10 +38,9 @@ std::vector<double> initial_porosity(const io::FlowCase& c, const fluid::Grid& g
   return fluid::de_klerk_porosity(grid, {c.porosity.bulk_porosity}, c.settings.pebble.diameter);
 }
 
-/// Writes every output of the run into `folder` (summary.json last).
-void write_outputs(io::OutputFolder& folder, const io::FlowCase& c, const fluid::FlowSolver& solver,
-                   const fluid::SolveReport& report, double simulated_time, double wall_time,
-                   io::PvdSeries* series, int frame) {
+/// Writes the field outputs of the run into `folder`.
+void write_fields(io::OutputFolder& folder, const io::FlowCase& c, const fluid::FlowSolver& solver,
+                  double simulated_time, io::PvdSeries* series, int frame) {
   const auto& g = solver.grid();
   const auto& f = solver.fields();
   io::write_fields_csv(folder.file("fields.csv"), g, f);
@@ -50,22 +50,12 @@ void write_outputs(io::OutputFolder& folder, const io::FlowCase& c, const fluid:
     io::write_fields_vtr(folder.file(name), g, f);
     series->add(simulated_time, name);
   }
-  nlohmann::json j;
-  j["status"] = "completed";
-  j["pebbles"] = 0;
-  j["dem_steps"] = 0;
-  j["simulated_time_s"] = simulated_time;
-  j["wall_time_s"] = wall_time;
-  j["particle_steps_per_second"] = 0.0;
-  j["bulk_packing_fraction"] = io::bulk_packing_fraction(g, f);
-  j["max_overlap_over_radius"] = 0.0;
-  j.update(io::coolant_summary_json(solver.summary(), g, report));
-  io::write_json(folder.file("summary.json"), j);
 }
 
 }  // namespace
 
-int run_flow_case(const std::string& case_path, const std::string& output_dir, int threads) {
+io::RunSummary run_flow_case(const std::string& case_path, const std::string& output_dir,
+                             int threads) {
   Timer timer;
   // 1. Read and validate the whole case before anything is written.
   io::CaseFile file(case_path);
@@ -82,6 +72,10 @@ int run_flow_case(const std::string& case_path, const std::string& output_dir, i
                               : output_dir);
   const fs::path& out = folder.path();
   folder.clear_previous();
+  io::RunSummary summary;
+  summary.kind = io::RunKind::flow;
+  summary.case_file = case_path;
+  summary.threads = Eigen::nbThreads();
   try {
     std::unique_ptr<io::PvdSeries> series;
     if (c.output.vtk) series = std::make_unique<io::PvdSeries>(folder.file("fields.pvd"));
@@ -102,10 +96,15 @@ int run_flow_case(const std::string& case_path, const std::string& output_dir, i
         }
       }
     }
-    write_outputs(folder, c, solver, report, time, timer.seconds(), series.get(), frame);
+    write_fields(folder, c, solver, time, series.get(), frame);
+    summary.status = io::RunStatus::completed;
+    summary.simulated_time_s = time;
+    summary.wall_time_s = timer.seconds();
+    summary.coolant = io::coolant_summary(solver, report);
+    io::write_summary(folder.file("summary.json"), summary);
     if (c.output.figures)
       draw_figures(find_source_dir("", "/proc/self/exe"), folder, "plot_flow.py");
-    const auto s = solver.summary();
+    const auto& s = summary.coolant->flow;
     fmt::print(
         "pebsim flow: {} x {} cells (dr = {:.4f} m, dz = {:.4f} m), {} flow + {} energy "
         "iterations, {:.2f} s\n",
@@ -115,16 +114,17 @@ int run_flow_case(const std::string& case_path, const std::string& output_dir, i
         "  pressure drop {:.1f} Pa (frictional {:.1f} Pa), outlet {:.2f} K, max T_s {:.2f} K, "
         "energy balance error {:.2e}\n  results in {}\n",
         s.pressure_drop_pa, s.frictional_pressure_drop_pa, s.outlet_mixed_temperature_k,
-        s.max_solid_temperature_k, s.energy_balance_relative_error, out.string());
+        summary.coolant->max_pebble_surface_temperature_k, s.energy_balance_relative_error,
+        out.string());
   } catch (const Error& e) {
-    nlohmann::json j;
-    j["status"] = "failed";
-    j["error"] = e.what();
-    j["wall_time_s"] = timer.seconds();
-    io::write_json(folder.file("summary.json"), j);
+    summary.status = io::RunStatus::failed;
+    summary.error = e.what();
+    summary.failed_in_phase = "solve";
+    summary.wall_time_s = timer.seconds();
+    io::write_summary(folder.file("summary.json"), summary);
     throw;
   }
-  return 0;
+  return summary;
 }
 
 }  // namespace pebsim::simulation

@@ -2,13 +2,16 @@
 /// `pebsim flow CASE.toml`: coolant flow and heat on a prescribed porosity field (no DEM).
 #include <string>
 
+#include "io/run_summary.hpp"
+
 namespace pebsim::simulation {
 
-/// Reads the case, solves (steady, or transient steps), writes summary.json, fields.csv,
-/// velocity_radial.csv, fields_*.vtr + fields.pvd and figures/*.png into `output_dir` (empty:
-/// results/<case name>), and returns the process exit code. Throws pebsim::Error for user errors;
-/// nothing partial is left behind (results are written into a temporary folder next to
-/// `output_dir` and renamed at the end). `threads` <= 0: default.
-int run_flow_case(const std::string& case_path, const std::string& output_dir, int threads);
+/// Reads the case, solves (steady, or transient steps), writes fields.csv, velocity_radial.csv,
+/// fields_*.vtr + fields.pvd, summary.json and figures/*.png into `output_dir` (empty:
+/// results/<case name>; the policy of io::OutputFolder), and returns the summary. Throws
+/// pebsim::Error for user errors (before anything is written) and for a solve that fails (then
+/// summary.json records the error). `threads` <= 0: default.
+io::RunSummary run_flow_case(const std::string& case_path, const std::string& output_dir,
+                             int threads);
 
 }  // namespace pebsim::simulation

@@ -11,6 +11,7 @@
 
 #include "core/error.hpp"
 #include "io/case_file.hpp"
+#include "io/run_summary.hpp"
 
 namespace fs = std::filesystem;
 using namespace pebsim;
@@ -75,7 +76,7 @@ class MiniCoupled : public ::testing::Test {
     base_ = fs::temp_directory_path() / ("pebsim-coupled-test-" + std::to_string(::getpid()));
     fs::remove_all(base_);
     io::CaseFile file(mini_case);
-    summary_ = simulation::run_coupled_case(file, options(base_ / "full"), "");
+    summary_ = io::to_json(simulation::run_coupled_case(file, options(base_ / "full"), ""));
   }
   static void TearDownTestSuite() {
     if (!std::getenv("PEBSIM_KEEP_TEST_OUTPUT")) fs::remove_all(base_);
@@ -161,12 +162,12 @@ TEST_F(MiniCoupled, RestartEqualsAnUninterruptedRunBitForBit) {
   const std::int64_t total = summary_["dem_steps"].get<std::int64_t>();
   ASSERT_GT(total, 3000);
   const std::int64_t stop = total / 2 + 123;  // mid-interval, after the fill
-  const auto part = simulation::run_coupled_case(
-      mini_with("stop_at_step = " + std::to_string(stop) + "\n"), options(base_ / "part"), "");
+  const auto part = io::to_json(simulation::run_coupled_case(
+      mini_with("stop_at_step = " + std::to_string(stop) + "\n"), options(base_ / "part"), ""));
   ASSERT_EQ(part["status"], "interrupted");
   ASSERT_EQ(part["dem_steps"].get<std::int64_t>(), stop);
-  const auto resumed = simulation::run_coupled_case(
-      io::CaseFile(mini_case), options(base_ / "resumed"), (base_ / "part").string());
+  const auto resumed = io::to_json(simulation::run_coupled_case(
+      io::CaseFile(mini_case), options(base_ / "resumed"), (base_ / "part").string()));
   ASSERT_EQ(resumed["status"], "completed");
   EXPECT_EQ(resumed["dem_steps"], summary_["dem_steps"]);
   EXPECT_EQ(slurp(base_ / "resumed" / "checkpoint.dem"), slurp(base_ / "full" / "checkpoint.dem"));

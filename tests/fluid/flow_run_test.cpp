@@ -61,15 +61,22 @@ TEST(FlowRun, MiniCasesWriteTheSpecOutputs) {
     const fs::path out = scratch(e.name);
     const std::string case_path =
         std::string(PEBSIM_SOURCE_DIR) + "/cases/mini/" + e.name + ".toml";
-    ASSERT_EQ(simulation::run_flow_case(case_path, out.string(), 1), 0);
+    ASSERT_EQ(simulation::run_flow_case(case_path, out.string(), 1).status,
+              io::RunStatus::completed);
     const auto j = nlohmann::json::parse(read(out / "summary.json"));
     for (const char* key :
-         {"pebbles", "dem_steps", "simulated_time_s", "wall_time_s", "particle_steps_per_second",
-          "bulk_packing_fraction", "max_overlap_over_radius", "mass_flow_kg_s", "pressure_drop_pa",
+         {"kind", "status", "simulated_time_s", "wall_time_s", "mass_flow_kg_s", "pressure_drop_pa",
           "frictional_pressure_drop_pa", "power_w", "wall_heat_loss_w", "inlet_temperature_k",
-          "outlet_mixed_temperature_k", "energy_balance_relative_error", "max_solid_temperature_k",
-          "max_fluid_temperature_k", "max_solid_minus_fluid_k"})
+          "outlet_mixed_temperature_k", "energy_balance_relative_error",
+          "max_pebble_surface_temperature_k", "max_solid_temperature_k", "max_fluid_temperature_k",
+          "max_solid_minus_fluid_k", "mean_packing_fraction"})
       EXPECT_TRUE(j.contains(key)) << key;
+    // Keys of the pebble bed do not apply to a flow run: absent, not 0.
+    for (const char* key : {"pebbles", "dem_steps", "particle_steps_per_second",
+                            "bulk_packing_fraction", "max_overlap_over_radius", "coupling"})
+      EXPECT_FALSE(j.contains(key)) << key;
+    EXPECT_EQ(j["kind"], "flow");
+    EXPECT_EQ(j["max_solid_temperature_k"], j["max_pebble_surface_temperature_k"]);
     // Stored expectations: the energy balance (less a small wall loss) and the Ergun magnitude.
     EXPECT_NEAR(j["outlet_mixed_temperature_k"].get<double>(), e.outlet_k, 1.5) << e.name;
     EXPECT_LT(j["energy_balance_relative_error"].get<double>(), 1e-6);
@@ -86,7 +93,8 @@ TEST(FlowRun, MiniCasesWriteTheSpecOutputs) {
     EXPECT_TRUE(fs::exists(out / "fields.pvd"));
     EXPECT_TRUE(fs::exists(out / "fields_000000.vtr"));
     // Re-running into the same folder replaces it.
-    ASSERT_EQ(simulation::run_flow_case(case_path, out.string(), 1), 0);
+    ASSERT_EQ(simulation::run_flow_case(case_path, out.string(), 1).status,
+              io::RunStatus::completed);
     fs::remove_all(out);
   }
 }
