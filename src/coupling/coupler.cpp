@@ -88,27 +88,54 @@ void Coupler::write_state(std::ostream& os) const {
 }
 
 void Coupler::read_state(std::istream& is) {
+  // Read into locals and check against the grid before anything changes.
   std::uint64_t magic = 0;
   binary::read(is, magic);
-  if (magic != state_magic) fail("not a pebsim coupling checkpoint (bad magic number)");
+  if (magic != state_magic)
+    fail("checkpoint is corrupt: not a pebsim coupling state (bad magic number)");
+  std::int64_t index = 0;
   std::uint8_t solved = 0;
-  binary::read(is, index_);
+  std::vector<double> porosity, velocity_r, velocity_z, last_porosity, last_temperature;
+  double last_pressure_drop = 0.0;
+  binary::read(is, index);
   binary::read(is, solved);
-  binary::read(is, porosity_);
-  binary::read(is, velocity_r_);
-  binary::read(is, velocity_z_);
-  binary::read(is, last_porosity_);
-  binary::read(is, last_temperature_);
-  binary::read(is, last_pressure_drop_);
-  solver_.reset();
-  if (!solved) return;
-  if (settings_.mode == CouplingSettings::Mode::transient)
+  binary::read(is, porosity);
+  binary::read(is, velocity_r);
+  binary::read(is, velocity_z);
+  binary::read(is, last_porosity);
+  binary::read(is, last_temperature);
+  binary::read(is, last_pressure_drop);
+  if (index < 0) fail("checkpoint is corrupt: exchange count {} is negative", index);
+  if (solved > 1) fail("checkpoint is corrupt: solved flag {} is neither 0 nor 1", solved);
+  if ((solved != 0) != (index > 0))
+    fail("checkpoint is corrupt: {} exchanges but the fields are {}", index,
+         solved ? "solved" : "not solved");
+  const auto nc = static_cast<std::size_t>(grid_.cell_count());
+  const std::size_t want = solved ? nc : 0;
+  for (const auto* v : {&porosity, &velocity_r, &velocity_z, &last_porosity, &last_temperature})
+    if (v->size() != want)
+      fail("checkpoint is corrupt: a coupling array has {} cells, the grid {}", v->size(), want);
+  for (const auto* v : {&porosity, &last_porosity})
+    for (const double e : *v)
+      if (!(e >= 0.0 && e <= 1.0)) fail("checkpoint is corrupt: porosity {} outside [0, 1]", e);
+  for (const auto* v : {&velocity_r, &velocity_z, &last_temperature})
+    for (const double x : *v)
+      if (std::isnan(x)) fail("checkpoint is corrupt: a coupling value is NaN");
+  if (!std::isfinite(last_pressure_drop))
+    fail("checkpoint is corrupt: last pressure drop {} Pa is not finite", last_pressure_drop);
+  if (solved && settings_.mode == CouplingSettings::Mode::transient)
     fail(
         "restart of a transient coupled run is not supported: the coolant solver's transient "
         "state cannot be checkpointed yet (steady runs restart bit for bit)");
-  const auto nc = static_cast<std::size_t>(grid_.cell_count());
-  if (porosity_.size() != nc || velocity_r_.size() != nc || velocity_z_.size() != nc)
-    fail("coupling checkpoint is for a grid of {} cells, the case has {}", porosity_.size(), nc);
+  index_ = index;
+  porosity_ = std::move(porosity);
+  velocity_r_ = std::move(velocity_r);
+  velocity_z_ = std::move(velocity_z);
+  last_porosity_ = std::move(last_porosity);
+  last_temperature_ = std::move(last_temperature);
+  last_pressure_drop_ = last_pressure_drop;
+  solver_.reset();
+  if (!solved) return;
   solve_fresh();
   solver_->solve_steady();
 }

@@ -598,16 +598,36 @@ void DemSystem::write_state(std::ostream& os) const {
   list_.write_state(os);
 }
 
+namespace {
+bool finite(const Vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+}  // namespace
+
 void DemSystem::read_state(std::istream& is) {
+  // Read everything into locals and check it before this system changes: a failure leaves the
+  // system as it was, and nothing unchecked ever reaches the force loop.
   std::uint64_t magic = 0;
   binary::read(is, magic);
-  if (magic != state_magic) fail("not a pebsim DEM checkpoint (bad magic number)");
-  double dt = 0.0;
-  binary::read(is, dt);
+  if (magic != state_magic)
+    fail("checkpoint is corrupt: not a pebsim DEM state (bad magic number)");
+  double dt = 0.0, time = 0.0;
+  std::int64_t steps = 0;
   std::uint8_t valid = 0;
-  binary::read(is, time_);
-  binary::read(is, steps_);
+  binary::read(is, dt);
+  binary::read(is, time);
+  binary::read(is, steps);
   binary::read(is, valid);
+  if (!(std::isfinite(dt) && dt > 0.0))
+    fail("checkpoint is corrupt: time step {} s is not a positive number", dt);
+  if (steps < 0) fail("checkpoint is corrupt: step count {} is negative", steps);
+  if (!(std::isfinite(time) && time >= 0.0))
+    fail("checkpoint is corrupt: simulated time {} s is not a finite time >= 0", time);
+  // The clock is the sum of `steps` time steps: rounding leaves ~steps * 1e-16 relative.
+  if (std::abs(time - static_cast<double>(steps) * dt) > 1e-9 * time + 1e-3 * dt)
+    fail("checkpoint is corrupt: {} steps of {} s do not make the simulated time {} s", steps, dt,
+         time);
+  if (valid > 1) fail("checkpoint is corrupt: force flag {} is neither 0 nor 1", valid);
   ParticleSet P;
   binary::read(is, P.id);
   binary::read(is, P.position);
@@ -619,24 +639,91 @@ void DemSystem::read_state(std::istream& is) {
   binary::read(is, P.radius);
   binary::read(is, P.density);
   const std::size_t n = P.id.size();
+  if (n >= std::numeric_limits<std::uint32_t>::max())
+    fail("checkpoint is corrupt: {} pebbles (more than a neighbour list can index)", n);
   for (auto* v :
        {&P.position, &P.velocity, &P.angular_velocity, &P.force, &P.torque, &P.external_force})
-    if (v->size() != n) fail("checkpoint is corrupt (array sizes differ)");
+    if (v->size() != n)
+      fail("checkpoint is corrupt: a pebble array has {} entries, the ids {}", v->size(), n);
   if (P.radius.size() != n || P.density.size() != n)
-    fail("checkpoint is corrupt (array sizes differ)");
+    fail("checkpoint is corrupt: {} radii and {} densities for {} pebbles", P.radius.size(),
+         P.density.size(), n);
+  {
+    std::vector<std::int64_t> ids = P.id;
+    std::sort(ids.begin(), ids.end());
+    if (n && ids.front() < 0) fail("checkpoint is corrupt: pebble id {} is negative", ids.front());
+    if (std::adjacent_find(ids.begin(), ids.end()) != ids.end())
+      fail("checkpoint is corrupt: pebble id {} appears twice",
+           *std::adjacent_find(ids.begin(), ids.end()));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(std::isfinite(P.radius[i]) && P.radius[i] > 0.0 && std::isfinite(P.density[i]) &&
+          P.density[i] > 0.0))
+      fail("checkpoint is corrupt: pebble id {} has radius {} m and density {} kg/m^3", P.id[i],
+           P.radius[i], P.density[i]);
+    if (!(finite(P.velocity[i]) && finite(P.angular_velocity[i]) && finite(P.force[i]) &&
+          finite(P.torque[i]) && finite(P.external_force[i])))
+      fail("checkpoint is corrupt: pebble id {} has a non-finite velocity or force", P.id[i]);
+    // Centres stay inside (every list build checks it, and a pebble cannot pass a wall).
+    if (!cavity_.contains(P.position[i], 0.0))
+      fail("checkpoint is corrupt: pebble id {} at ({}, {}, {}) m is outside the cavity", P.id[i],
+           P.position[i].x, P.position[i].y, P.position[i].z);
+  }
+  std::vector<int> wall_feature;
+  std::vector<Vec3> wall_history;
+  Vec3 wall_force;
+  binary::read(is, wall_feature);
+  binary::read(is, wall_history);
+  binary::read(is, wall_force);
+  if (wall_feature.size() != n * max_wall_contacts || wall_history.size() != n * max_wall_contacts)
+    fail("checkpoint is corrupt: {} wall-contact slots and {} histories for {} pebbles",
+         wall_feature.size(), wall_history.size(), n);
+  for (const int f : wall_feature)
+    if (f < -1 || f >= cavity_.feature_count())
+      fail("checkpoint is corrupt: wall feature {} (the cavity has {})", f,
+           cavity_.feature_count());
+  for (const Vec3& h : wall_history)
+    if (!finite(h)) fail("checkpoint is corrupt: a wall-contact history is not finite");
+  if (!finite(wall_force)) fail("checkpoint is corrupt: the wall force is not finite");
+  // The list: checked against the pebble count before anything is replaced.
+  NeighborList list = list_;
+  list.read_state(is, n);
+  if (settings_.skin > 0.0 && list.skin() != settings_.skin)
+    fail(
+        "checkpoint neighbour skin {} m differs from the case's dem.skin = {} m; restart with "
+        "the case the checkpoint was written with",
+        list.skin(), settings_.skin);
+  if (n > 0 && !(list.skin() > 0.0)) fail("checkpoint is corrupt: neighbour skin 0 m");
+  // The time step is the case's and never replaced by the checkpoint's (0: derived, as in
+  // configure(), from the smallest radius and the largest density).
+  double case_dt = settings_.time_step;
+  if (case_dt <= 0.0 && n > 0)
+    case_dt = default_time_step_fraction *
+              rayleigh_time_step(*std::min_element(P.radius.begin(), P.radius.end()),
+                                 *std::max_element(P.density.begin(), P.density.end()),
+                                 settings_.pebble_material);
+  if (dt != case_dt)
+    fail(
+        "checkpoint time step {} s differs from the case's dem.time_step = {} s; restart with "
+        "the case the checkpoint was written with",
+        dt, case_dt);
+
   P.mass.resize(n), P.inv_mass.resize(n), P.inv_inertia.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     P.mass[i] = P.density[i] * sphere_volume(P.radius[i]);
     P.inv_mass[i] = 1.0 / P.mass[i];
     P.inv_inertia[i] = 1.0 / (0.4 * P.mass[i] * P.radius[i] * P.radius[i]);
   }
+  time_ = time;
+  steps_ = steps;
   particles_ = std::move(P);
-  binary::read(is, wall_feature_);
-  binary::read(is, wall_history_);
-  binary::read(is, wall_force_);
-  configure();  // Rayleigh step, skin; fails on pebbles outside
-  settings_.time_step = dt;
-  list_.read_state(is);
+  wall_feature_ = std::move(wall_feature);
+  wall_history_ = std::move(wall_history);
+  wall_force_ = wall_force;
+  // The skin the run derived (dem.skin = 0: from its first pebbles) is part of its state.
+  if (list.skin() > 0.0) settings_.skin = list.skin();
+  configure();  // Rayleigh step (time step and skin are set: only derived, no new choice)
+  list_ = std::move(list);
   find_wall_candidates();
   forces_valid_ = valid != 0;
   foreign_key_ = {-1, 0, 0};

@@ -208,16 +208,63 @@ void NeighborList::write_state(std::ostream& os) const {
   binary::write(os, reference_);
 }
 
-void NeighborList::read_state(std::istream& is) {
-  binary::read(is, skin_);
-  binary::read(is, builds_);
-  binary::read(is, offsets_);
-  binary::read(is, partners_);
-  binary::read(is, history_);
-  binary::read(is, reference_);
-  if ((!offsets_.empty() && offsets_.back() != partners_.size()) ||
-      history_.size() != partners_.size())
-    fail("checkpoint is corrupt (neighbour list offsets, partners and histories differ)");
+void NeighborList::read_state(std::istream& is, std::size_t pebbles) {
+  double skin = 0.0;
+  std::int64_t builds = 0;
+  std::vector<std::uint32_t> offsets, partners;
+  std::vector<Vec3> history, reference;
+  binary::read(is, skin);
+  binary::read(is, builds);
+  binary::read(is, offsets);
+  binary::read(is, partners);
+  binary::read(is, history);
+  binary::read(is, reference);
+  // Everything the force loop indexes with is checked here: a bad offset or partner would read
+  // outside the pebble arrays.
+  if (!(std::isfinite(skin) && skin >= 0.0))
+    fail("checkpoint is corrupt: neighbour skin {} m is not a finite length >= 0", skin);
+  if (builds < 0) fail("checkpoint is corrupt: {} neighbour-list builds", builds);
+  if (offsets.empty()) {
+    if (!partners.empty() || !history.empty() || !reference.empty())
+      fail("checkpoint is corrupt: a neighbour list without offsets has {} partners",
+           partners.size());
+  } else {
+    if (offsets.size() != pebbles + 1)
+      fail("checkpoint is corrupt: neighbour offsets for {} pebbles, the state has {}",
+           offsets.size() - 1, pebbles);
+    if (reference.size() != pebbles)
+      fail("checkpoint is corrupt: {} neighbour reference positions for {} pebbles",
+           reference.size(), pebbles);
+    if (offsets.front() != 0 || offsets.back() != partners.size())
+      fail("checkpoint is corrupt: neighbour offsets run from {} to {}, the partners from 0 to {}",
+           offsets.front(), offsets.back(), partners.size());
+    for (std::size_t i = 0; i < pebbles; ++i) {
+      if (offsets[i + 1] < offsets[i])
+        fail("checkpoint is corrupt: neighbour offsets decrease at pebble {} ({} then {})", i,
+             offsets[i], offsets[i + 1]);
+      std::uint32_t previous = static_cast<std::uint32_t>(i);
+      for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+        // Half list: partners of i are j > i, ascending, and real pebbles.
+        if (partners[k] >= pebbles || partners[k] <= previous)
+          fail("checkpoint is corrupt: neighbour partner {} of pebble {} (of {} pebbles)",
+               partners[k], i, pebbles);
+        previous = partners[k];
+      }
+    }
+  }
+  if (history.size() != partners.size())
+    fail("checkpoint is corrupt: {} contact histories for {} neighbour pairs", history.size(),
+         partners.size());
+  for (const auto* v : {&history, &reference})
+    for (const Vec3& h : *v)
+      if (!(std::isfinite(h.x) && std::isfinite(h.y) && std::isfinite(h.z)))
+        fail("checkpoint is corrupt: a neighbour-list vector is not finite");
+  skin_ = skin;
+  builds_ = builds;
+  offsets_ = std::move(offsets);
+  partners_ = std::move(partners);
+  history_ = std::move(history);
+  reference_ = std::move(reference);
   find_max_gap();
 }
 

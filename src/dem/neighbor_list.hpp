@@ -51,9 +51,12 @@ class NeighborList {
   /// Cell ordering of pebbles (for spatial sorting): pebble indices sorted by cell.
   std::vector<std::size_t> cell_order(const std::vector<Vec3>& position, double cell_size) const;
 
-  /// Checkpoint: the list, its history and reference positions, bit for bit.
+  /// Checkpoint: the list, its history and reference positions, bit for bit. read_state checks
+  /// the list against `pebbles` (offsets monotone and within the partners, partners j > i and
+  /// < pebbles, one history per pair, finite vectors) and fails "checkpoint is corrupt: ..."
+  /// leaving the list unchanged.
   void write_state(std::ostream& os) const;
-  void read_state(std::istream& is);
+  void read_state(std::istream& is, std::size_t pebbles);
 
   /// Bytes held, for the memory report.
   std::size_t memory_bytes() const;

@@ -12,7 +12,6 @@
 #include <random>
 #include <sstream>
 
-#include "core/binary_io.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
 #include "core/timer.hpp"
@@ -26,6 +25,7 @@
 #include "io/flow_config.hpp"
 #include "io/pebble_writers.hpp"
 #include "io/pvd_series.hpp"
+#include "simulation/checkpoint.hpp"
 #include "simulation/dem_outputs.hpp"
 #include "simulation/dem_stages.hpp"
 #include "simulation/plots.hpp"
@@ -40,19 +40,6 @@ bool is_coupled_case(const io::CaseFile& file) {
 }
 
 namespace {
-
-constexpr std::uint64_t run_magic = 0x314e555242455050ULL;  // "PPEBRUN1"
-enum class Phase : std::uint8_t { fill = 0, pack = 1, done = 2 };
-
-/// The scheduler's own state (what a checkpoint needs besides the DEM and the coupler).
-struct RunState {
-  Phase phase = Phase::fill;
-  std::int64_t next_insert_step = 0;
-  std::int64_t empty_batches = 0;
-  std::int64_t calm_exchanges = 0;  ///< consecutive exchanges meeting every tolerance
-  double last_exchange_time = 0.0;
-  std::mt19937_64 rng;
-};
 
 /// Everything read from the case file.
 struct CoupledCase {
@@ -107,84 +94,6 @@ void check_output_dir(const fs::path& out, const std::string& restart_dir) {
          out.string());
 }
 
-void write_atomic(const fs::path& path, const std::string& bytes) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream os(tmp, std::ios::binary);
-    if (!os) fail("cannot write '{}'", tmp.string());
-    os.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!os) fail("cannot write '{}'", tmp.string());
-  }
-  fs::rename(tmp, path);
-}
-
-std::string read_all(const fs::path& path) {
-  std::ifstream is(path, std::ios::binary);
-  if (!is)
-    fail("cannot read checkpoint '{}' (is it a folder written by a coupled pebsim run?)",
-         path.string());
-  std::ostringstream ss;
-  ss << is.rdbuf();
-  return ss.str();
-}
-
-void write_checkpoint(const fs::path& dir, const dem::DemSystem& sys, const coupling::Coupler& cp,
-                      const RunState& st, const std::string& case_path) {
-  {
-    std::ostringstream os;
-    sys.write_state(os);
-    write_atomic(dir / "checkpoint.dem", os.str());
-  }
-  {
-    std::ostringstream os;
-    binary::write(os, run_magic);
-    binary::write(os, st.phase);
-    binary::write(os, st.next_insert_step);
-    binary::write(os, st.empty_batches);
-    binary::write(os, st.calm_exchanges);
-    binary::write(os, st.last_exchange_time);
-    std::ostringstream rng;
-    rng << st.rng;
-    const std::string r = rng.str();
-    binary::write(os, std::vector<char>(r.begin(), r.end()));
-    cp.write_state(os);
-    write_atomic(dir / "checkpoint.coupling", os.str());
-  }
-  nlohmann::json j;
-  j["case_file"] = case_path;
-  j["dem_steps"] = sys.steps();
-  j["simulated_time_s"] = sys.time();
-  j["pebbles"] = sys.particles().size();
-  j["exchanges"] = cp.exchanges();
-  j["phase"] = st.phase == Phase::fill ? "fill" : st.phase == Phase::pack ? "pack" : "done";
-  j["files"] = {"checkpoint.dem", "checkpoint.coupling"};
-  io::write_json((dir / "checkpoint.json").string(), j);
-}
-
-void read_checkpoint(const fs::path& dir, dem::DemSystem& sys, coupling::Coupler& cp,
-                     RunState& st) {
-  {
-    std::istringstream is(read_all(dir / "checkpoint.dem"));
-    sys.read_state(is);
-  }
-  std::istringstream is(read_all(dir / "checkpoint.coupling"));
-  std::uint64_t magic = 0;
-  binary::read(is, magic);
-  if (magic != run_magic)
-    fail("'{}' is not a coupled-run checkpoint", (dir / "checkpoint.coupling").string());
-  binary::read(is, st.phase);
-  binary::read(is, st.next_insert_step);
-  binary::read(is, st.empty_batches);
-  binary::read(is, st.calm_exchanges);
-  binary::read(is, st.last_exchange_time);
-  std::vector<char> r;
-  binary::read(is, r);
-  std::istringstream rng(std::string(r.begin(), r.end()));
-  rng >> st.rng;
-  if (!rng) fail("checkpoint is corrupt (random generator state)");
-  cp.read_state(is);
-}
-
 }  // namespace
 
 std::string check_coupled_case(const io::CaseFile& file) {
@@ -216,6 +125,7 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
   if (options.threads > 0)
     omp_set_num_threads(options.threads), Eigen::setNbThreads(options.threads);
   const int threads = omp_get_max_threads();
+  const Checkpoint checkpoint(c, k.fluid, k.coupling, file.path());
 
   dem::DemSystem sys(c.cavity, c.dem);
   coupling::Coupler coupler(fluid::Grid(c.cavity, k.coupling.grid), k.fluid, cs);
@@ -226,10 +136,7 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
       1, static_cast<std::int64_t>(std::ceil(c.insertion.batch_interval / sys.time_step())));
   const auto max_steps = static_cast<std::int64_t>(std::ceil(c.settle.max_time / sys.time_step()));
   if (!restart_dir.empty()) {
-    read_checkpoint(restart_dir, sys, coupler, st);
-    if (sys.particles().size() > static_cast<std::size_t>(c.pebble_count))
-      fail("checkpoint in '{}' holds {} pebbles, the case {}", restart_dir, sys.particles().size(),
-           c.pebble_count);
+    checkpoint.read(restart_dir, sys, coupler, st);
     spdlog::info("resuming from '{}' at step {} (t = {:.4f} s, {} exchanges)", restart_dir,
                  sys.steps(), sys.time(), coupler.exchanges());
   }
@@ -328,7 +235,7 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
       if (sys.steps() % N == 0) {
         exchange(sys.time() - st.last_exchange_time);
         if (cs.checkpoint_interval > 0 && last.index % cs.checkpoint_interval == 0)
-          write_checkpoint(dir, sys, coupler, st, file.path());
+          checkpoint.write(dir, sys, coupler, st);
         if (st.phase == Phase::pack) {
           if (transient) {
             if (sys.time() >= cs.end_time - 1e-12) {
@@ -367,7 +274,7 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
     throw;
   }
   if (status == "completed") st.phase = Phase::done;
-  write_checkpoint(dir, sys, coupler, st, file.path());
+  checkpoint.write(dir, sys, coupler, st);
 
   // 4. Results: fields, profiles, pebbles with temperatures, figures, summary.
   const auto& P = sys.particles();
