@@ -238,10 +238,11 @@ void NeighborList::read_state(std::istream& is, std::size_t pebbles) {
     if (offsets.front() != 0 || offsets.back() != partners.size())
       fail("checkpoint is corrupt: neighbour offsets run from {} to {}, the partners from 0 to {}",
            offsets.front(), offsets.back(), partners.size());
-    for (std::size_t i = 0; i < pebbles; ++i) {
+    for (std::size_t i = 0; i < pebbles; ++i)  // monotone (hence all within the partners)
       if (offsets[i + 1] < offsets[i])
         fail("checkpoint is corrupt: neighbour offsets decrease at pebble {} ({} then {})", i,
              offsets[i], offsets[i + 1]);
+    for (std::size_t i = 0; i < pebbles; ++i) {
       std::uint32_t previous = static_cast<std::uint32_t>(i);
       for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
         // Half list: partners of i are j > i, ascending, and real pebbles.
