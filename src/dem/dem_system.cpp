@@ -623,8 +623,9 @@ void DemSystem::read_state(std::istream& is) {
   if (steps < 0) fail("checkpoint is corrupt: step count {} is negative", steps);
   if (!(std::isfinite(time) && time >= 0.0))
     fail("checkpoint is corrupt: simulated time {} s is not a finite time >= 0", time);
-  // The clock is the sum of `steps` time steps: rounding leaves ~steps * 1e-16 relative.
-  if (std::abs(time - static_cast<double>(steps) * dt) > 1e-9 * time + 1e-3 * dt)
+  // The clock is the sum of `steps` time steps: rounding leaves < steps * 1.1e-16 relative
+  // (1e-9 at 1e7 steps); a wrong step count or time step is off by far more.
+  if (std::abs(time - static_cast<double>(steps) * dt) > 1e-6 * time + 1e-3 * dt)
     fail("checkpoint is corrupt: {} steps of {} s do not make the simulated time {} s", steps, dt,
          time);
   if (valid > 1) fail("checkpoint is corrupt: force flag {} is neither 0 nor 1", valid);

@@ -437,6 +437,13 @@ void Checkpoint::read(const fs::path& dir, dem::DemSystem& sys, coupling::Couple
            phase_name(s.phase));
     st = std::move(s);
   });
+  // A completed run's checkpoint has nothing left to resume (its loop would never test
+  // convergence again and run on to dem.settle.max_time).
+  if (st.phase == Phase::done)
+    fail(
+        "checkpoint '{}' is of a completed run (step {}): there is nothing to resume; run the "
+        "case without --restart, or restart from a checkpoint of an unfinished run",
+        dir.string(), sys.steps());
 }
 
 }  // namespace pebsim::simulation

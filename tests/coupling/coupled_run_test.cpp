@@ -175,3 +175,16 @@ TEST_F(MiniCoupled, RestartEqualsAnUninterruptedRunBitForBit) {
   EXPECT_EQ(slurp(base_ / "resumed" / "pebbles.csv"), slurp(base_ / "full" / "pebbles.csv"));
   EXPECT_EQ(slurp(base_ / "resumed" / "fields.csv"), slurp(base_ / "full" / "fields.csv"));
 }
+
+// A completed run's checkpoint has nothing to resume: refused at once (not run on to max_time).
+TEST_F(MiniCoupled, RestartOfACompletedRunIsRefused) {
+  ASSERT_EQ(summary_["status"], "completed");
+  const fs::path out = base_ / "after-completed";
+  try {
+    simulation::run_coupled_case(io::CaseFile(mini_case), options(out), (base_ / "full").string());
+    ADD_FAILURE() << "restart of a completed run accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("completed run"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
