@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -23,16 +24,62 @@ bool Range::contains(double v) const {
 std::string Range::describe() const {
   const bool has_min = std::isfinite(min), has_max = std::isfinite(max);
   if (has_min && has_max)
-    return fmt::format("must be in {}{}, {}{}", min_inclusive ? "[" : "(", min, max,
+    return fmt::format("must be in {}{:.12g}, {:.12g}{}", min_inclusive ? "[" : "(", min, max,
                        max_inclusive ? "]" : ")");
-  if (has_min) return fmt::format("must be {} {}", min_inclusive ? ">=" : ">", min);
-  if (has_max) return fmt::format("must be {} {}", max_inclusive ? "<=" : "<", max);
+  if (has_min) return fmt::format("must be {} {:.12g}", min_inclusive ? ">=" : ">", min);
+  if (has_max) return fmt::format("must be {} {:.12g}", max_inclusive ? "<=" : "<", max);
   return "must be a finite number";
 }
 
 // ---------------------------------------------------------------------------------------------
+namespace {
+/// Case files larger than this are refused (a case is a few kilobytes).
+constexpr std::uintmax_t max_case_file_bytes = 16u << 20;
+
+/// Fails unless `path` names a readable regular file (not a directory, device, pipe or loop).
+void require_regular_file(const fs::path& path, const std::string& what) {
+  std::error_code ec;
+  const fs::file_status st = fs::status(path, ec);
+  if (st.type() == fs::file_type::not_found)
+    fail("{} '{}' not found (check the path)", what, path.string());
+  if (ec) fail("{} '{}' cannot be read: {}", what, path.string(), ec.message());
+  if (st.type() != fs::file_type::regular)
+    fail("{} '{}' is not a regular file (a directory, device or pipe); give the path of a file",
+         what, path.string());
+}
+
+/// One line for messages: every run of whitespace with a line break becomes one space, none is
+/// kept just inside brackets ("[0, 1]"), and the text is cut at 120 characters.
+std::string one_line(const std::string& s) {
+  std::string out;
+  for (std::size_t i = 0; i < s.size();) {
+    std::size_t j = i;
+    bool line_break = false;
+    while (j < s.size() && std::isspace(static_cast<unsigned char>(s[j])))
+      line_break |= s[j] == '\n' || s[j] == '\r', ++j;
+    if (j == i) {
+      out += s[i++];
+      continue;
+    }
+    const bool in_bracket = (!out.empty() && out.back() == '[') || (j < s.size() && s[j] == ']');
+    if (!line_break && !in_bracket)
+      out.append(s, i, j - i);
+    else if (!out.empty() && out.back() != '[' && j < s.size() && s[j] != ']')
+      out += ' ';
+    i = j;
+  }
+  if (out.size() > 120) out = out.substr(0, 117) + "...";
+  return out;
+}
+}  // namespace
+
 CaseFile::CaseFile(const std::string& path) : path_(path) {
-  if (!fs::exists(path)) fail("case file '{}' not found (check the path)", path);
+  require_regular_file(path, "case file");
+  std::error_code ec;
+  const std::uintmax_t bytes = fs::file_size(path, ec);
+  if (!ec && bytes > max_case_file_bytes)
+    fail("case file '{}' is {} bytes, more than the {} MiB a case file may have; give a TOML case",
+         path, bytes, max_case_file_bytes >> 20);
   folder_ = fs::absolute(path).parent_path().string();
   try {
     root_ = std::make_unique<toml::table>(toml::parse_file(path));
@@ -112,10 +159,10 @@ std::string Table::value_text(std::string_view key) const {
   if (auto d = n->value_exact<double>()) return fmt::format("{}", *d);
   if (auto i = n->value_exact<std::int64_t>()) return fmt::format("{}", *i);
   if (auto b = n->value_exact<bool>()) return *b ? "true" : "false";
-  if (auto str = n->value_exact<std::string>()) return fmt::format("\"{}\"", *str);
+  if (auto str = n->value_exact<std::string>()) return one_line(fmt::format("\"{}\"", *str));
   std::ostringstream os;
   n->visit([&](const auto& v) { os << v; });
-  return os.str();
+  return one_line(os.str());
 }
 
 void Table::fail_key(std::string_view key, const std::string& what) const {
@@ -239,9 +286,15 @@ std::string Table::existing_file(std::string_view key) const {
   if (s.empty()) fail_key(key, "a file path is required");
   fs::path p(s);
   if (p.is_relative()) p = fs::path(file_->folder_) / p;
-  if (!fs::exists(p))
+  std::error_code ec;
+  const fs::file_status st = fs::status(p, ec);
+  if (st.type() == fs::file_type::not_found)
     fail_key(key,
              fmt::format("file '{}' not found (paths are relative to the case file)", p.string()));
+  if (ec) fail_key(key, fmt::format("file '{}' cannot be read: {}", p.string(), ec.message()));
+  if (st.type() != fs::file_type::regular)
+    fail_key(key,
+             fmt::format("'{}' is not a regular file (a directory, device or pipe)", p.string()));
   return p.string();
 }
 
