@@ -2,6 +2,10 @@
 
 #include <fmt/format.h>
 
+#include "io/bounds.hpp"
+#include "io/flow_config.hpp"
+#include "io/geometry_config.hpp"
+
 namespace pebsim::io {
 
 CouplingConfig read_coupling_config(const Table& root) {
@@ -11,7 +15,8 @@ CouplingConfig read_coupling_config(const Table& root) {
   s.mode = t.choice("mode", "steady", {"steady", "transient"}) == "transient"
                ? coupling::CouplingSettings::Mode::transient
                : coupling::CouplingSettings::Mode::steady;
-  s.exchange_interval = t.integer("exchange_interval", 1000, Range::at_least(1));
+  s.exchange_interval =
+      t.integer("exchange_interval", 1000, Range::closed(1, bounds::max_int_count));
   s.min_porosity = t.number("min_porosity", 0.2, Range::open(0.0, 1.0));
   s.max_porosity = t.number("max_porosity", 0.99, Range{0.0, 1.0, false, true});
   if (s.max_porosity <= s.min_porosity)
@@ -29,10 +34,7 @@ CouplingConfig read_coupling_config(const Table& root) {
                "converges (or at dem.settle.max_time)");
   s.checkpoint_interval = t.integer("checkpoint_interval", 0, Range::non_negative());
   s.stop_at_step = t.integer("stop_at_step", 0, Range::non_negative());
-  const Table g = root.table("fluid").table("grid");
-  c.grid.dr = g.number("dr", 0.1125, Range::positive());
-  c.grid.dz = g.number("dz", 0.144, Range::positive());
-  c.grid.outer_radius = g.number("outer_radius", 0.0, Range::non_negative());
+  c.grid = read_grid_spec(root, read_cavity(root));
   const Table o = root.table("output");
   c.profile_heights = o.numbers("profile_heights", c.profile_heights);
   c.field_vtk = o.boolean("vtk", true);

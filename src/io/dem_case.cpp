@@ -4,6 +4,7 @@
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "io/bounds.hpp"
 #include "io/geometry_config.hpp"
 #include "io/pebble_writers.hpp"
 
@@ -27,10 +28,54 @@ dem::ContactSettings read_contact(const Table& t, const dem::ContactSettings& fa
 
 dem::Material read_material(const Table& t, const dem::Material& fallback) {
   dem::Material m;
-  m.youngs_modulus = t.number("youngs_modulus", fallback.youngs_modulus, Range::positive());
+  m.youngs_modulus = t.number("youngs_modulus", fallback.youngs_modulus, bounds::youngs_modulus);
   m.poisson_ratio =
       t.number("poisson_ratio", fallback.poisson_ratio, Range{-1.0, 0.5, false, false});
   return m;
+}
+/// Human-readable bytes: "1.2 GB".
+std::string bytes_text(double b) {
+  const char* unit[] = {"B", "kB", "MB", "GB", "TB", "PB", "EB"};
+  int k = 0;
+  while (b >= 1000.0 && k < 6) b /= 1000.0, ++k;
+  return fmt::format("{:.3g} {}", b, unit[k]);
+}
+
+/// Refuses a run whose pebbles or neighbour grid cannot fit in memory, before anything starts.
+void check_size(const DemCase& c, const Table& pebbles) {
+  const double n = static_cast<double>(c.pebble_count);
+  const double pebble_bytes = n * bounds::bytes_per_pebble;
+  const double memory = bounds::physical_memory_bytes();
+  const std::string machine = fmt::format("this machine's {} of memory", bytes_text(memory));
+  if (memory > 0.0 && pebble_bytes > memory)
+    pebbles.fail_key(
+        "count",
+        fmt::format("{} pebbles need about {} ({} B per pebble), more than {}; use "
+                    "fewer pebbles",
+                    c.pebble_count, bytes_text(pebble_bytes), bounds::bytes_per_pebble, machine));
+  // The neighbour list bins the cavity's bounding box (0.1 m margin) into cells of one pebble
+  // diameter plus the skin (dem::DemSystem).
+  const double r_max = c.pebble.radius * (1.0 + c.pebble.radius_spread);
+  const double skin =
+      c.dem.skin > 0.0 ? c.dem.skin : 0.2 * c.pebble.radius * (1.0 - c.pebble.radius_spread);
+  const double cell = 2.0 * r_max + skin;
+  const double width = 2.0 * (c.cavity.side().r_max() + 0.1);
+  const double height = c.cavity.z_top() - c.cavity.z_bottom() + 0.2;
+  const double cells = std::ceil(width / cell) * std::ceil(width / cell) * std::ceil(height / cell);
+  if (cells > bounds::max_neighbor_cells)
+    pebbles.fail_key(
+        "radius", fmt::format("the neighbour grid of the {:.3g} m x {:.3g} m cavity in cells of "
+                              "{:.3g} m (a pebble diameter plus the skin) has {:.3g} cells, more "
+                              "than the {:.0e} allowed; use larger pebbles or a smaller cavity",
+                              width - 0.2, height - 0.2, cell, cells, bounds::max_neighbor_cells));
+  const double total = pebble_bytes + cells * bounds::bytes_per_neighbor_cell;
+  if (memory > 0.0 && total > memory)
+    pebbles.fail_key("count",
+                     fmt::format("{} pebbles and a neighbour grid of {:.3g} cells need about {}, "
+                                 "more than {}; use fewer pebbles",
+                                 c.pebble_count, cells, bytes_text(total), machine));
+  if (c.pebble_count > std::int64_t{0xFFFFFFFF})
+    pebbles.fail_key("count", "is above 4294967295, the most the 32-bit neighbour list indexes");
 }
 }  // namespace
 
@@ -47,18 +92,19 @@ DemCase read_dem_case(const CaseFile& file) {
   const bool from_file = root.table("dem").table("insertion").string("method", "random") == "file";
   c.pebble_count = from_file ? pebbles.integer("count", 0, Range::non_negative())
                              : pebbles.required_integer("count", Range::at_least(1));
-  c.pebble.radius = pebbles.number("radius", 0.03, Range::positive());
+  c.pebble.radius = pebbles.number("radius", 0.03, bounds::pebble_radius);
   c.pebble.radius_spread = pebbles.number("radius_spread", 0.0, Range{0.0, 0.5, true, false});
-  c.pebble.density = pebbles.number("density", 1857.0, Range::positive());
+  c.pebble.density = pebbles.number("density", 1857.0, bounds::density);
   c.dem.pebble_material = read_material(pebbles, dem::Material{});
   c.dem.wall_material = read_material(root.table("walls"), c.dem.pebble_material);
 
   const Table d = root.table("dem");
-  const auto g = d.numbers("gravity", {0.0, 0.0, -standard_gravity});
+  const auto g = d.numbers("gravity", {0.0, 0.0, -standard_gravity}, bounds::gravity_component);
   if (g.size() != 3) d.fail_key("gravity", "must have 3 components [gx, gy, gz] in m/s^2");
   c.dem.gravity = {g[0], g[1], g[2]};
   c.dem.skin = d.number("skin", 0.0, Range::non_negative());
-  c.dem.sort_interval = static_cast<int>(d.integer("sort_interval", 20, Range::non_negative()));
+  c.dem.sort_interval =
+      static_cast<int>(d.integer("sort_interval", 20, Range::closed(0, bounds::max_int_count)));
   const double r_min = c.pebble.radius * (1.0 - c.pebble.radius_spread);
   const double rho = c.pebble.density;
   const double rayleigh = dem::rayleigh_time_step(r_min, rho, c.dem.pebble_material);
@@ -87,6 +133,7 @@ DemCase read_dem_case(const CaseFile& file) {
   const double z_lo_default = c.cavity.z_bottom() + c.pebble.radius * 1.5;
   c.insertion.region.z_min = ins.number("z_min", z_lo_default);
   c.insertion.region.z_max = ins.number("z_max", c.cavity.z_top() - c.pebble.radius * 1.5);
+  // (Non-finite z_min / z_max are refused by number(); the cavity check below bounds them.)
   if (c.insertion.region.z_max <= c.insertion.region.z_min)
     ins.fail_key("z_max", fmt::format("must be above z_min = {} m", c.insertion.region.z_min));
   if (c.insertion.region.z_min < c.cavity.z_bottom() || c.insertion.region.z_max > c.cavity.z_top())
@@ -94,26 +141,56 @@ DemCase read_dem_case(const CaseFile& file) {
                  fmt::format("the insertion region [z_min, z_max] must lie inside the cavity "
                              "[{}, {}] m",
                              c.cavity.z_bottom(), c.cavity.z_top()));
-  c.insertion.region.max_speed = ins.number("initial_speed", 0.0, Range::non_negative());
+  c.insertion.region.max_speed = ins.number("initial_speed", 0.0, bounds::initial_speed);
   c.insertion.seed = static_cast<std::uint64_t>(ins.integer("seed", 12345, Range::non_negative()));
-  c.insertion.batch_interval = ins.number("batch_interval", 0.2, Range::positive());
+  c.insertion.batch_interval = ins.number("batch_interval", 0.2, bounds::duration);
 
   const Table s = d.table("settle");
   c.settle.kinetic_energy_per_pebble =
       s.number("kinetic_energy_per_pebble", 1e-6, Range::positive());
-  c.settle.check_interval = s.integer("check_interval", 2000, Range::at_least(1));
-  c.settle.max_time = s.number("max_time", 10.0, Range::positive());
-  c.settle.dense_phase_steps = s.integer("dense_phase_steps", 0, Range::non_negative());
+  c.settle.check_interval =
+      s.integer("check_interval", 2000, Range::closed(1, bounds::max_int_count));
+  c.settle.max_time = s.number("max_time", 10.0, bounds::duration);
+  c.settle.dense_phase_steps =
+      s.integer("dense_phase_steps", 0, Range::closed(0, bounds::max_int_count));
+  const double steps = c.settle.max_time / c.dem.time_step;
+  if (steps > bounds::max_dem_steps) {
+    const Table& t = d.has("time_step") ? d : s;
+    t.fail_key(d.has("time_step") ? "time_step" : "max_time",
+               fmt::format("max_time / time_step = {:.3g} s / {:.3g} s = {:.3g} DEM steps, more "
+                           "than the {:.0e} allowed; shorten [dem.settle] max_time",
+                           c.settle.max_time, c.dem.time_step, steps, bounds::max_dem_steps));
+  }
 
   const Table b = root.table("buoyancy");
   c.buoyancy.enabled = b.boolean("enabled", false);
-  c.buoyancy.fluid_density = b.number("fluid_density", 1950.0, Range::positive());
+  c.buoyancy.fluid_density = b.number("fluid_density", 1950.0, bounds::density);
 
   const Table o = root.table("output");
   c.output.vtk_interval = o.number("vtk_interval", 0.0, Range::non_negative());
-  c.output.log_interval = o.integer("log_interval", 1000, Range::at_least(1));
+  if (c.output.vtk_interval > 0.0 &&
+      c.settle.max_time / c.output.vtk_interval > bounds::max_vtk_frames)
+    o.fail_key("vtk_interval",
+               fmt::format("gives {:.3g} VTK frames over max_time = {} s, more than the {:.0e} "
+                           "allowed; use a larger interval (0: first and last frame only)",
+                           c.settle.max_time / c.output.vtk_interval, c.settle.max_time,
+                           bounds::max_vtk_frames));
+  c.output.log_interval = o.integer("log_interval", 1000, Range::closed(1, bounds::max_int_count));
   c.output.figures = o.boolean("figures", true);
   c.output.porosity_bin = o.number("porosity_bin", 0.005, Range::positive());
+  {
+    const double r_wall = c.cavity.side().r_max();
+    const double bins = r_wall / c.output.porosity_bin;
+    if (bins > bounds::max_porosity_bins)
+      o.fail_key(
+          "porosity_bin",
+          fmt::format("gives {:.3g} radial bins across the {} m wall radius, more than the "
+                      "{:.0e} allowed; use porosity_bin >= {:.3g} m",
+                      bins, r_wall, bounds::max_porosity_bins, r_wall / bounds::max_porosity_bins));
+    if (c.output.porosity_bin > r_wall)
+      o.fail_key("porosity_bin",
+                 fmt::format("must be at most the largest wall radius, {} m", r_wall));
+  }
   {
     // Default: four heights through the main cylinder (paper Fig. 3 shows several heights).
     std::vector<double> fallback;
@@ -122,6 +199,8 @@ DemCase read_dem_case(const CaseFile& file) {
     if (hi <= lo) lo = c.cavity.z_bottom(), hi = c.cavity.z_top();
     for (int k = 1; k <= 4; ++k) fallback.push_back(lo + k * (hi - lo) / 5.0);
     c.output.porosity_heights = o.numbers("porosity_heights", fallback);
+    if (c.output.porosity_heights.size() > 1000)
+      o.fail_key("porosity_heights", "has more than 1000 heights");
     for (double z : c.output.porosity_heights)
       if (z <= c.cavity.z_bottom() || z >= c.cavity.z_top())
         o.fail_key("porosity_heights",
@@ -146,6 +225,7 @@ DemCase read_dem_case(const CaseFile& file) {
                      fmt::format("{} pebbles need at least {:.3f} m^3 of bed (packing 0.64) "
                                  "but the cavity holds {:.3f} m^3; use fewer pebbles",
                                  c.pebble_count, solid / 0.64, cavity_volume));
+  check_size(c, pebbles);
   return c;
 }
 

@@ -1,9 +1,12 @@
 #include "io/flow_config.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <sstream>
 
 #include "core/error.hpp"
+#include "io/bounds.hpp"
 #include "io/geometry_config.hpp"
 
 namespace pebsim::io {
@@ -17,6 +20,40 @@ Enum choose(const Table& t, std::string_view key, const std::string& fallback,
 }
 
 }  // namespace
+
+fluid::GridSpec read_grid_spec(const Table& root, const geometry::Cavity& cavity) {
+  const Table g = root.table("fluid").table("grid");
+  fluid::GridSpec spec;
+  spec.dr = g.number("dr", 0.1125, Range::positive());
+  spec.dz = g.number("dz", 0.144, Range::positive());
+  spec.outer_radius = g.number("outer_radius", 0.0, Range::non_negative());
+  const double wall = cavity.side().r_max();
+  if (spec.outer_radius > 0.0 && spec.outer_radius < wall * (1 - 1e-12))
+    g.fail_key("outer_radius", fmt::format("the grid does not cover the cavity, whose wall reaches "
+                                           "r = {} m; set outer_radius >= {} or leave it out",
+                                           wall, wall));
+  const double radius = spec.outer_radius > 0.0 ? spec.outer_radius : wall;
+  if (spec.outer_radius > 1.5 * wall)
+    g.fail_key("outer_radius", fmt::format("must be at most 1.5 x the largest wall radius {} m "
+                                           "(cells outside the wall are solid)",
+                                           wall));
+  const double height = cavity.z_top() - cavity.z_bottom();
+  if (spec.dr > 1.5 * radius)
+    g.fail_key("dr", fmt::format("exceeds the grid radius {} m; use dr <= {} m", radius, radius));
+  if (spec.dz > 1.5 * height)
+    g.fail_key("dz", fmt::format("exceeds the grid height {} m; use dz <= {} m", height, height));
+  // The rounding of fluid::Grid: nr = round(radius / dr), nz = round(height / dz).
+  const double nr = std::max(1.0, std::round(radius / spec.dr));
+  const double nz = std::max(1.0, std::round(height / spec.dz));
+  if (nr * nz > bounds::max_grid_cells)
+    g.fail_key(
+        nr >= nz ? "dr" : "dz",
+        fmt::format("gives {:.3g} x {:.3g} = {:.3g} coolant cells (dr = {} m, dz = {} m "
+                    "over {} m x {} m), more than the {:.0e} allowed (a steady solve of 8e4 "
+                    "cells takes 25 s on one core); use coarser spacings",
+                    nr, nz, nr * nz, spec.dr, spec.dz, radius, height, bounds::max_grid_cells));
+  return spec;
+}
 
 fluid::FluidSettings read_fluid_settings(const Table& root) {
   fluid::FluidSettings s;
@@ -33,14 +70,17 @@ fluid::FluidSettings read_fluid_settings(const Table& root) {
   }
   s.flow.inlet_temperature = f.number("inlet_temperature", 773.0, Range::positive());
   s.flow.outlet_pressure = f.number("outlet_pressure", 0.0);
-  s.flow.gravity = f.number("gravity", 9.81, Range::non_negative());
+  s.flow.gravity = f.number("gravity", 9.81, Range::closed(0.0, bounds::gravity_component.max));
   s.flow.drag = choose<fluid::DragLaw>(f, "drag", "ergun", fluid::drag_law_names());
   s.flow.inertia = f.boolean("inertia", false);
   s.flow.effective_viscosity = f.number("effective_viscosity", 0.0, Range::non_negative());
-  s.pebble.diameter = f.number("pebble_diameter", 0.06, Range::positive());
+  s.pebble.diameter =
+      f.number("pebble_diameter", 0.06,
+               Range::closed(2.0 * bounds::pebble_radius.min, 2.0 * bounds::pebble_radius.max));
 
   const Table sv = f.table("solver");
-  s.solver.max_iterations = static_cast<int>(sv.integer("max_iterations", 300, Range::at_least(1)));
+  s.solver.max_iterations =
+      static_cast<int>(sv.integer("max_iterations", 300, Range::closed(1, bounds::max_int_count)));
   s.solver.tolerance = sv.number("tolerance", 1e-9, Range::positive());
   s.solver.energy_tolerance = sv.number("energy_tolerance", 1e-8, Range::positive());
   s.solver.relaxation = sv.number("relaxation", 1.0, Range{0.0, 1.0, false, true});
@@ -71,7 +111,7 @@ fluid::FluidSettings read_fluid_settings(const Table& root) {
   s.coolant.law =
       choose<fluid::CoolantLaw>(pr, "coolant_model", "paper", fluid::coolant_law_names());
   const Table c = pr.table("coolant");
-  s.coolant.constants.density = c.number("density", 1950.0, Range::positive());
+  s.coolant.constants.density = c.number("density", 1950.0, bounds::density);
   s.coolant.constants.viscosity = c.number("viscosity", 0.01, Range::positive());
   s.coolant.constants.specific_heat = c.number("specific_heat", 2400.0, Range::positive());
   s.coolant.constants.conductivity = c.number("conductivity", 1.0, Range::positive());
@@ -84,7 +124,7 @@ fluid::FluidSettings read_fluid_settings(const Table& root) {
             "it or choose coolant_model = \"paper\"");
   s.pebble.law = choose<fluid::PebbleLaw>(pr, "pebble_model", "paper", fluid::pebble_law_names());
   const Table b = pr.table("pebble");
-  s.pebble.density = b.number("density", 1857.0, Range::positive());
+  s.pebble.density = b.number("density", 1857.0, bounds::density);
   if (s.pebble.law == fluid::PebbleLaw::graphite && b.has("specific_heat"))
     b.fail_key("specific_heat",
                "is ignored with [properties] pebble_model = \"graphite\" (graphite c_s(T) is "
@@ -96,20 +136,15 @@ fluid::FluidSettings read_fluid_settings(const Table& root) {
 
 FlowCase read_flow_case(const Table& root) {
   FlowCase fc{read_cavity(root), {}, read_fluid_settings(root), {}, {}, {}};
-  const Table g = root.table("fluid").table("grid");
-  fc.grid.dr = g.number("dr", 0.1125, Range::positive());
-  fc.grid.dz = g.number("dz", 0.144, Range::positive());
-  fc.grid.outer_radius = g.number("outer_radius", 0.0, Range::non_negative());
-  if (fc.grid.outer_radius > 0.0 && fc.grid.outer_radius < fc.cavity.side().r_max() * (1 - 1e-12))
-    g.fail_key("outer_radius", fmt::format("the grid does not cover the cavity, whose wall reaches "
-                                           "r = {} m; set outer_radius >= {} or leave it out",
-                                           fc.cavity.side().r_max(), fc.cavity.side().r_max()));
+  fc.grid = read_grid_spec(root, fc.cavity);
 
   const Table sv = root.table("fluid").table("solver");
   fc.control.transient = sv.choice("mode", "steady", {"steady", "transient"}) == "transient";
   fc.control.time_step = sv.number("time_step", 1.0, Range::positive());
-  fc.control.steps = static_cast<int>(sv.integer("steps", 10, Range::at_least(1)));
-  fc.control.write_every = static_cast<int>(sv.integer("write_every", 0, Range::non_negative()));
+  fc.control.steps =
+      static_cast<int>(sv.integer("steps", 10, Range::closed(1, bounds::max_int_count)));
+  fc.control.write_every =
+      static_cast<int>(sv.integer("write_every", 0, Range::closed(0, bounds::max_int_count)));
 
   const Table p = root.table("porosity");
   const std::string model = p.choice("model", "de-klerk", {"uniform", "de-klerk", "csv"});
@@ -132,6 +167,8 @@ FlowCase read_flow_case(const Table& root) {
 
   const Table o = root.table("output");
   fc.output.profile_heights = o.numbers("profile_heights", fc.output.profile_heights);
+  if (fc.output.profile_heights.size() > 1000)
+    o.fail_key("profile_heights", "has more than 1000 heights");
   for (double z : fc.output.profile_heights)
     if (z < fc.cavity.z_bottom() || z > fc.cavity.z_top())
       o.fail_key("profile_heights", fmt::format("every height must lie in the cavity, [{}, {}] m",

@@ -47,6 +47,9 @@ struct FlowCase {
   FlowOutput output;
 };
 
+/// Reads [fluid.grid] (`dr`, `dz`, `outer_radius`) and checks it against the cavity: the grid
+/// covers the wall, no spacing exceeds the domain, and it has at most bounds::max_grid_cells cells.
+fluid::GridSpec read_grid_spec(const Table& root, const geometry::Cavity& cavity);
 /// Reads every section of a flow case (call CaseFile::reject_unknown_keys() afterwards).
 FlowCase read_flow_case(const Table& root);
 

@@ -86,7 +86,7 @@ TEST(CaseErrors, EachMalformedCaseNamesItsProblem) {
       {"unknown_key", variant("radius = 0.03", "radus = 0.03"), "unknown key 'radus' in [pebbles]"},
       {"unknown_table", std::string(valid_case) + "\n[dme]\nskin = 0.01\n", "unknown key 'dme'"},
       {"negative_radius", variant("radius = 0.03", "radius = -0.03"),
-       "[pebbles] radius = -0.03: must be > 0"},
+       "[pebbles] radius = -0.03: must be in [1e-06, 1]"},
       {"wrong_type", variant("count = 20", "count = \"many\""),
        "count = \"many\": must be an integer"},
       {"missing_count", variant("count = 20", ""), "[pebbles] count = (absent): is required"},
