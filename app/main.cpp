@@ -27,6 +27,28 @@ std::string default_output(const std::string& case_path) {
   return "results/" + std::filesystem::path(case_path).stem().string();
 }
 
+/// A message on one line: line breaks (and the spaces after them) become "; ".
+std::string one_line(const std::string& s) {
+  std::string out;
+  bool in_break = false;
+  for (char ch : s) {
+    if (ch == '\n' || ch == '\r') {
+      in_break = !out.empty();
+      continue;
+    }
+    if (in_break && (ch == ' ' || ch == '\t')) continue;
+    if (in_break) out += "; ", in_break = false;
+    out += ch;
+  }
+  return out;
+}
+
+/// A user error: one line on stderr, exit code 2.
+int user_error(const std::string& message) {
+  fmt::print(stderr, "pebsim: error: {}\n", one_line(message));
+  return 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -64,7 +86,19 @@ int main(int argc, char** argv) {
   flow->add_option("-t,--threads", threads, "OpenMP threads (default: all cores)")
       ->check(CLI::Range(1, 1024));
 
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-')
+      return user_error(fmt::format("unknown subcommand '{}'; valid: run, check, flow", argv[1]));
+    return user_error(fmt::format("{}; see pebsim --help", e.what()));
+  }
   spdlog::set_pattern("[%l] %v");
 
   try {
@@ -120,10 +154,15 @@ int main(int argc, char** argv) {
                options.output_dir);
     return summary["status"] == "interrupted" ? 130 : 0;
   } catch (const pebsim::Error& e) {
-    fmt::print(stderr, "pebsim: error: {}\n", e.what());
-    return 2;
+    return user_error(e.what());
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A path the system refuses (a symlink loop, a name over 255 characters, /proc): the user's.
+    std::string paths = fmt::format("'{}'", e.path1().string());
+    if (!e.path2().empty()) paths += fmt::format(" -> '{}'", e.path2().string());
+    return user_error(fmt::format("cannot use the path {}: {}; check the case path and --output",
+                                  paths, e.code().message()));
   } catch (const std::exception& e) {
-    fmt::print(stderr, "pebsim: internal error: {}\n", e.what());
+    fmt::print(stderr, "pebsim: internal error: {}\n", one_line(e.what()));
     return 3;
   }
 }
