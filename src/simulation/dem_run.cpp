@@ -61,13 +61,23 @@ nlohmann::json run_dem_case(const io::DemCase& c, const RunOptions& options) {
     phase = "settle";
     settled_step = settle_bed(sys, c.settle, after_step);
     progress.finish();
-    if (settled_step < 0 && !stop_requested())
-      spdlog::warn(
-          "the bed did not settle within dem.settle.max_time = {} s (kinetic energy per "
-          "pebble {:.3g} J > {:.3g} J); results are of an unsettled bed",
-          c.settle.max_time, sys.energy().kinetic() / sys.particles().size(),
-          c.settle.kinetic_energy_per_pebble);
-    else if (settled_step >= 0)
+    if (settled_step < 0 && !stop_requested()) {
+      const double ke = sys.energy().kinetic() /
+                        static_cast<double>(std::max<std::size_t>(1, sys.particles().size()));
+      if (sys.steps() < c.settle.check_interval)
+        spdlog::warn(
+            "dem.settle.max_time = {} s ended the run after {} steps, before the first settle "
+            "check (dem.settle.check_interval = {} steps); kinetic energy per pebble {:.3g} J "
+            "(threshold {:.3g} J); results are of a bed not checked for settling",
+            c.settle.max_time, sys.steps(), c.settle.check_interval, ke,
+            c.settle.kinetic_energy_per_pebble);
+      else
+        spdlog::warn(
+            "the bed did not settle within dem.settle.max_time = {} s: at the last check the "
+            "kinetic energy per pebble was still >= {:.3g} J (now {:.3g} J); results are of an "
+            "unsettled bed",
+            c.settle.max_time, c.settle.kinetic_energy_per_pebble, ke);
+    } else if (settled_step >= 0)
       spdlog::info("settled at t = {:.3f} s (step {})", sys.time(), settled_step);
 
     // 3. Dense phase: timed steps on the settled bed (the benchmark of SPEC section 7).
