@@ -158,7 +158,8 @@ DemCase read_dem_case(const CaseFile& file) {
     const Table& t = d.has("time_step") ? d : s;
     t.fail_key(d.has("time_step") ? "time_step" : "max_time",
                fmt::format("max_time / time_step = {:.3g} s / {:.3g} s = {:.3g} DEM steps, more "
-                           "than the {:.0e} allowed; shorten [dem.settle] max_time",
+                           "than the {:.0e} allowed; use a larger time_step or a shorter "
+                           "[dem.settle] max_time",
                            c.settle.max_time, c.dem.time_step, steps, bounds::max_dem_steps));
   }
 
