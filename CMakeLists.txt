@@ -29,6 +29,7 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # One library per module; the arrows of ARCHITECTURE.md are the target_link_libraries below.
 function(pebsim_module name)
@@ -45,7 +46,8 @@ pebsim_module(dem pebsim_geometry)
 set_source_files_properties(src/dem/pair_kernel.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 pebsim_module(fluid pebsim_geometry Eigen3::Eigen)
 pebsim_module(coupling pebsim_dem pebsim_fluid)
-pebsim_module(io pebsim_coupling tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json)
+pebsim_module(io pebsim_coupling tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json
+               ZLIB::ZLIB)
 pebsim_module(simulation pebsim_io spdlog::spdlog)
 
 add_executable(pebsim app/main.cpp)

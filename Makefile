@@ -8,7 +8,7 @@ CASE     ?= cases/coupled-default.toml
 OUTPUT   ?= results/coupled-default
 PACKAGES := cmake make g++ pkg-config libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev \
             libeigen3-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev python3-numpy \
-            python3-matplotlib clang-format
+            python3-matplotlib clang-format zlib1g-dev
 
 .PHONY: all deps configure build run test bench format clean
 

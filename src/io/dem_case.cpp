@@ -114,6 +114,7 @@ DemCase read_dem_case(const CaseFile& file) {
   c.output.log_interval = o.integer("log_interval", 1000, Range::at_least(1));
   c.output.figures = o.boolean("figures", true);
   c.output.porosity_bin = o.number("porosity_bin", 0.005, Range::positive());
+  c.output.vtk_format = vtk_format_from_name(o.choice("vtk_format", "binary", vtk_format_names()));
   {
     // Default: four heights through the main cylinder (paper Fig. 3 shows several heights).
     std::vector<double> fallback;
@@ -210,8 +211,10 @@ std::string resolved_toml(const DemCase& c) {
   o += fmt::format("\n[buoyancy]\nenabled = {}\nfluid_density = {}\n", c.buoyancy.enabled,
                    c.buoyancy.fluid_density);
   o += fmt::format(
-      "\n[output]\nvtk_interval = {}\nlog_interval = {}\nfigures = {}\nporosity_bin = {}\n",
-      c.output.vtk_interval, c.output.log_interval, c.output.figures, c.output.porosity_bin);
+      "\n[output]\nvtk_interval = {}\nvtk_format = \"{}\"\nlog_interval = {}\nfigures = {}\n"
+      "porosity_bin = {}\n",
+      c.output.vtk_interval, vtk_format_name(c.output.vtk_format), c.output.log_interval,
+      c.output.figures, c.output.porosity_bin);
   o += "porosity_heights = [";
   for (std::size_t k = 0; k < c.output.porosity_heights.size(); ++k)
     o += fmt::format("{}{}", k ? ", " : "", c.output.porosity_heights[k]);

@@ -8,6 +8,7 @@
 #include "dem/insertion.hpp"
 #include "geometry/cavity.hpp"
 #include "io/case_file.hpp"
+#include "io/vtk_xml.hpp"
 
 namespace pebsim::io {
 
@@ -38,6 +39,8 @@ struct OutputConfig {
   bool figures = true;               ///< draw figures/*.png with tools/plot_results.py
   std::vector<double> porosity_heights;  ///< heights of the radial porosity profiles [m]
   double porosity_bin = 0.005;           ///< radial bin width of those profiles [m]
+
+  VtkFormat vtk_format = VtkFormat::binary;  ///< of the .vtp (and, coupled, the .vtr) files
 };
 
 struct DemCase {

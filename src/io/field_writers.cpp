@@ -53,23 +53,25 @@ void write_velocity_radial_csv(const std::string& path, const fluid::Grid& g,
   }
 }
 
-void write_fields_vtr(const std::string& path, const fluid::Grid& g, const fluid::Fields& f) {
-  auto os = open(path);
-  os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"RectilinearGrid\" version=\"0.1\" "
-        "byte_order=\"LittleEndian\">\n";
-  os << fmt::format("  <RectilinearGrid WholeExtent=\"0 {} 0 0 0 {}\">\n", g.nr(), g.nz());
-  os << fmt::format("    <Piece Extent=\"0 {} 0 0 0 {}\">\n", g.nr(), g.nz());
-  os << "      <Coordinates>\n        <DataArray type=\"Float64\" Name=\"r\" format=\"ascii\">";
-  for (int i = 0; i <= g.nr(); ++i) os << ' ' << g.r_face(i);
-  os << "</DataArray>\n        <DataArray type=\"Float64\" Name=\"y\" format=\"ascii\"> "
-        "0</DataArray>\n"
-        "        <DataArray type=\"Float64\" Name=\"z\" format=\"ascii\">";
-  for (int j = 0; j <= g.nz(); ++j) os << ' ' << fmt::format("{:.9g}", g.z_face(j));
-  os << "</DataArray>\n      </Coordinates>\n      <CellData Scalars=\"porosity\">\n";
+void write_fields_vtr(const std::string& path, const fluid::Grid& g, const fluid::Fields& f,
+                      VtkFormat format) {
+  VtkXmlFile vtk(format, "RectilinearGrid");
+  vtk.open(fmt::format("<RectilinearGrid WholeExtent=\"0 {} 0 0 0 {}\">", g.nr(), g.nz()));
+  vtk.open(fmt::format("<Piece Extent=\"0 {} 0 0 0 {}\">", g.nr(), g.nz()));
+  vtk.open("<Coordinates>");
+  std::vector<double> r(g.nr() + 1), z(g.nz() + 1);
+  for (int i = 0; i <= g.nr(); ++i) r[i] = g.r_face(i);
+  for (int j = 0; j <= g.nz(); ++j) z[j] = g.z_face(j);
+  vtk.array("r", r);
+  vtk.array("y", std::vector<double>{0.0});
+  vtk.array("z", z);
+  vtk.close("Coordinates");
+  vtk.open("<CellData Scalars=\"porosity\">");
+  const int n = g.cell_count();
+  std::vector<double> v(n);
   auto scalar = [&](const char* name, auto value) {
-    os << fmt::format("        <DataArray type=\"Float64\" Name=\"{}\" format=\"ascii\">", name);
-    for (int c = 0; c < g.cell_count(); ++c) os << ' ' << fmt::format("{:.9g}", value(c));
-    os << "</DataArray>\n";
+    for (int c = 0; c < n; ++c) v[c] = value(c);
+    vtk.array(name, v);
   };
   scalar("porosity", [&](int c) { return f.porosity[c]; });
   scalar("fluid_fraction", [&](int c) { return g.volume_fraction(c); });
@@ -81,11 +83,14 @@ void write_fields_vtr(const std::string& path, const fluid::Grid& g, const fluid
   scalar("power_density", [&](int c) { return g.volume(c) > 0 ? f.power[c] / g.volume(c) : 0.0; });
   scalar("drag_coefficient", [&](int c) { return f.drag_coefficient[c]; });
   scalar("heat_transfer_coefficient", [&](int c) { return f.heat_transfer_coefficient[c]; });
-  os << "        <DataArray type=\"Float64\" Name=\"velocity\" NumberOfComponents=\"3\" "
-        "format=\"ascii\">";
-  for (int c = 0; c < g.cell_count(); ++c)
-    os << fmt::format(" {:.9g} 0 {:.9g}", f.cell_velocity_r[c], f.cell_velocity_z[c]);
-  os << "</DataArray>\n      </CellData>\n    </Piece>\n  </RectilinearGrid>\n</VTKFile>\n";
+  std::vector<double> velocity(3 * static_cast<std::size_t>(n), 0.0);
+  for (int c = 0; c < n; ++c)
+    velocity[3 * c] = f.cell_velocity_r[c], velocity[3 * c + 2] = f.cell_velocity_z[c];
+  vtk.array("velocity", velocity, 3);
+  vtk.close("CellData");
+  vtk.close("Piece");
+  vtk.close("RectilinearGrid");
+  vtk.save(path);
 }
 
 nlohmann::json coolant_summary_json(const fluid::FlowSummary& s, const fluid::Grid& g,

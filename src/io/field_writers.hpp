@@ -8,6 +8,7 @@
 #include "fluid/fields.hpp"
 #include "fluid/flow_solver.hpp"
 #include "fluid/grid.hpp"
+#include "io/vtk_xml.hpp"
 
 namespace pebsim::io {
 
@@ -19,8 +20,9 @@ void write_fields_csv(const std::string& path, const fluid::Grid& grid, const fl
 void write_velocity_radial_csv(const std::string& path, const fluid::Grid& grid,
                                const fluid::Fields& f, const std::vector<double>& heights);
 
-/// The r-z fields as a VTK RectilinearGrid (x = r, y = 0, z = z) with cell data.
-void write_fields_vtr(const std::string& path, const fluid::Grid& grid, const fluid::Fields& f);
+/// The r-z fields as a VTK RectilinearGrid (x = r, y = 0, z = z) with cell data, in `format`.
+void write_fields_vtr(const std::string& path, const fluid::Grid& grid, const fluid::Fields& f,
+                      VtkFormat format);
 
 /// The SPEC's coolant keys of summary.json, plus the grid spacing and the convergence report.
 nlohmann::json coolant_summary_json(const fluid::FlowSummary& s, const fluid::Grid& grid,

@@ -137,6 +137,7 @@ FlowCase read_flow_case(const Table& root) {
       o.fail_key("profile_heights", fmt::format("every height must lie in the cavity, [{}, {}] m",
                                                 fc.cavity.z_bottom(), fc.cavity.z_top()));
   fc.output.vtk = o.boolean("vtk", true);
+  fc.output.vtk_format = vtk_format_from_name(o.choice("vtk_format", "binary", vtk_format_names()));
   fc.output.figures = o.boolean("figures", true);
   return fc;
 }

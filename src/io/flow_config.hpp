@@ -12,6 +12,7 @@
 #include "fluid/settings.hpp"
 #include "geometry/cavity.hpp"
 #include "io/case_file.hpp"
+#include "io/vtk_xml.hpp"
 
 namespace pebsim::io {
 
@@ -27,6 +28,7 @@ struct PorosityInput {
 struct FlowOutput {
   std::vector<double> profile_heights{0.3, 0.9, 1.5};  ///< for velocity_radial.csv [m]
   bool vtk = true;
+  VtkFormat vtk_format = VtkFormat::binary;  ///< of the .vtr files
   bool figures = true;
 };
 

@@ -8,6 +8,7 @@
 #include <numeric>
 
 #include "core/error.hpp"
+#include "io/vtk_xml.hpp"
 
 namespace pebsim::io {
 
@@ -18,49 +19,42 @@ std::ofstream open_or_fail(const std::string& path) {
   return os;
 }
 
-void vec_array(std::ofstream& os, const char* name, const std::vector<Vec3>& v) {
-  os << "        <DataArray type=\"Float64\" Name=\"" << name
-     << "\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (const Vec3& a : v) os << fmt::format("{:.9g} {:.9g} {:.9g}\n", a.x, a.y, a.z);
-  os << "        </DataArray>\n";
+/// The x, y, z of each vector, one after another.
+std::vector<double> flatten(const std::vector<Vec3>& v) {
+  std::vector<double> out;
+  out.reserve(3 * v.size());
+  for (const Vec3& a : v) out.insert(out.end(), {a.x, a.y, a.z});
+  return out;
 }
 }  // namespace
 
 void write_pebbles_vtp(const std::string& path, const dem::ParticleSet& p,
-                       const PebbleExtras& extra) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream os = open_or_fail(tmp);
-    const std::size_t n = p.size();
-    os << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" "
-          "byte_order=\"LittleEndian\">\n"
-       << "  <PolyData>\n    <Piece NumberOfPoints=\"" << n
-       << "\" NumberOfVerts=\"0\" NumberOfLines=\"0\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n"
-       << "      <Points>\n";
-    vec_array(os, "position", p.position);
-    os << "      </Points>\n      <PointData Scalars=\"radius\">\n";
-    os << "        <DataArray type=\"Int64\" Name=\"id\" format=\"ascii\">\n";
-    for (auto id : p.id) os << id << '\n';
-    os << "        </DataArray>\n        <DataArray type=\"Float64\" Name=\"radius\" "
-          "format=\"ascii\">\n";
-    for (double r : p.radius) os << fmt::format("{:.9g}\n", r);
-    os << "        </DataArray>\n";
-    vec_array(os, "velocity", p.velocity);
-    vec_array(os, "angular_velocity", p.angular_velocity);
-    vec_array(os, "force", p.force);
-    if (extra.coordination.size() == n) {
-      os << "        <DataArray type=\"Int32\" Name=\"coordination\" format=\"ascii\">\n";
-      for (int c : extra.coordination) os << c << '\n';
-      os << "        </DataArray>\n";
-    }
-    if (extra.temperature.size() == n) {
-      os << "        <DataArray type=\"Float64\" Name=\"temperature\" format=\"ascii\">\n";
-      for (double t : extra.temperature) os << fmt::format("{:.9g}\n", t);
-      os << "        </DataArray>\n";
-    }
-    os << "      </PointData>\n    </Piece>\n  </PolyData>\n</VTKFile>\n";
+                       const PebbleExtras& extra, VtkFormat format) {
+  const std::size_t n = p.size();
+  VtkXmlFile vtk(format, "PolyData");
+  vtk.open("<PolyData>");
+  vtk.open(
+      fmt::format("<Piece NumberOfPoints=\"{}\" NumberOfVerts=\"0\" NumberOfLines=\"0\" "
+                  "NumberOfStrips=\"0\" NumberOfPolys=\"0\">",
+                  n));
+  vtk.open("<Points>");
+  vtk.array("position", flatten(p.position), 3);
+  vtk.close("Points");
+  vtk.open("<PointData Scalars=\"radius\">");
+  vtk.array("id", p.id);
+  vtk.array("radius", p.radius);
+  vtk.array("velocity", flatten(p.velocity), 3);
+  vtk.array("angular_velocity", flatten(p.angular_velocity), 3);
+  vtk.array("force", flatten(p.force), 3);
+  if (extra.coordination.size() == n) {
+    const std::vector<std::int32_t> c(extra.coordination.begin(), extra.coordination.end());
+    vtk.array("coordination", c);
   }
-  std::filesystem::rename(tmp, path);
+  if (extra.temperature.size() == n) vtk.array("temperature", extra.temperature);
+  vtk.close("PointData");
+  vtk.close("Piece");
+  vtk.close("PolyData");
+  vtk.save(path);
 }
 
 void write_pebbles_csv(const std::string& path, const dem::ParticleSet& p,

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "dem/particle_set.hpp"
+#include "io/vtk_xml.hpp"
 
 namespace pebsim::io {
 
@@ -16,9 +17,9 @@ struct PebbleExtras {
 };
 
 /// One .vtp file: points at pebble centres with id, radius, velocity, angular_velocity, force,
-/// coordination and temperature (when given) as point data.
+/// coordination and temperature (when given) as point data, in `format`.
 void write_pebbles_vtp(const std::string& path, const dem::ParticleSet& p,
-                       const PebbleExtras& extra);
+                       const PebbleExtras& extra, VtkFormat format);
 
 /// SPEC section 5: id,x_m,y_m,z_m,radius_m,vx_m_s,vy_m_s,vz_m_s,temperature_k (sorted by id;
 /// temperature empty when there is no thermal field).

@@ -264,7 +264,8 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
   auto write_field_frame = [&] {
     if (!k.coupling.field_vtk || !coupler.has_fields()) return;
     const std::string name = fmt::format("fields_{:06d}.vtr", field_frame++);
-    io::write_fields_vtr(folder.file(name), coupler.grid(), coupler.solver().fields());
+    io::write_fields_vtr(folder.file(name), coupler.grid(), coupler.solver().fields(),
+                         c.output.vtk_format);
     field_series.add(sys.time(), name);
     last_field_vtk = sys.time();
   };

@@ -25,7 +25,7 @@ void DemOutputs::vtk(const dem::DemSystem& sys, const std::vector<double>& tempe
   io::PebbleExtras extra;
   extra.coordination = sys.contact_stats().coordination;
   extra.temperature = temperature;
-  io::write_pebbles_vtp(folder_.file(name), sys.particles(), extra);
+  io::write_pebbles_vtp(folder_.file(name), sys.particles(), extra, cfg_.vtk_format);
   series_.add(sys.time(), name);
   last_vtk_time_ = sys.time();
 }

@@ -47,7 +47,7 @@ void write_outputs(io::OutputFolder& folder, const io::FlowCase& c, const fluid:
   io::write_velocity_radial_csv(folder.file("velocity_radial.csv"), g, f, c.output.profile_heights);
   if (series) {
     const std::string name = fmt::format("fields_{:06d}.vtr", frame);
-    io::write_fields_vtr(folder.file(name), g, f);
+    io::write_fields_vtr(folder.file(name), g, f, c.output.vtk_format);
     series->add(simulated_time, name);
   }
   nlohmann::json j;
@@ -97,7 +97,8 @@ int run_flow_case(const std::string& case_path, const std::string& output_dir, i
         if (series && c.control.write_every > 0 && n % c.control.write_every == 0 &&
             n < c.control.steps) {
           const std::string name = fmt::format("fields_{:06d}.vtr", frame++);
-          io::write_fields_vtr(folder.file(name), solver.grid(), solver.fields());
+          io::write_fields_vtr(folder.file(name), solver.grid(), solver.fields(),
+                               c.output.vtk_format);
           series->add(time, name);
         }
       }
