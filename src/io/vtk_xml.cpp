@@ -103,7 +103,7 @@ void VtkXmlFile::add_array(std::string_view type, std::string_view name, std::sp
   line(head + " format=\"ascii\">");
   std::string row;
   for (std::size_t t = 0; t < values.size(); t += k) {
-    row.assign(2 * static_cast<std::size_t>(depth_ + 1), ' ');
+    row.clear();  // one tuple a line, unindented: the text is most of the file
     for (std::size_t c = 0; c < k; ++c) {
       if (c) row += ' ';
       row += ascii_value(values[t + c]);
