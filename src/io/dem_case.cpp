@@ -179,6 +179,7 @@ DemCase read_dem_case(const CaseFile& file) {
   c.output.log_interval = o.integer("log_interval", 1000, Range::closed(1, bounds::max_int_count));
   c.output.figures = o.boolean("figures", true);
   c.output.porosity_bin = o.number("porosity_bin", 0.005, Range::positive());
+  c.output.vtk_format = vtk_format_from_name(o.choice("vtk_format", "binary", vtk_format_names()));
   {
     const double r_wall = c.cavity.side().r_max();
     const double bins = r_wall / c.output.porosity_bin;
@@ -291,8 +292,10 @@ std::string resolved_toml(const DemCase& c) {
   o += fmt::format("\n[buoyancy]\nenabled = {}\nfluid_density = {}\n", c.buoyancy.enabled,
                    c.buoyancy.fluid_density);
   o += fmt::format(
-      "\n[output]\nvtk_interval = {}\nlog_interval = {}\nfigures = {}\nporosity_bin = {}\n",
-      c.output.vtk_interval, c.output.log_interval, c.output.figures, c.output.porosity_bin);
+      "\n[output]\nvtk_interval = {}\nvtk_format = \"{}\"\nlog_interval = {}\nfigures = {}\n"
+      "porosity_bin = {}\n",
+      c.output.vtk_interval, vtk_format_name(c.output.vtk_format), c.output.log_interval,
+      c.output.figures, c.output.porosity_bin);
   o += "porosity_heights = [";
   for (std::size_t k = 0; k < c.output.porosity_heights.size(); ++k)
     o += fmt::format("{}{}", k ? ", " : "", c.output.porosity_heights[k]);

@@ -7,6 +7,7 @@
 #include "fluid/fields.hpp"
 #include "fluid/flow_solver.hpp"
 #include "fluid/grid.hpp"
+#include "io/vtk_xml.hpp"
 
 namespace pebsim::io {
 
@@ -18,7 +19,8 @@ void write_fields_csv(const std::string& path, const fluid::Grid& grid, const fl
 void write_velocity_radial_csv(const std::string& path, const fluid::Grid& grid,
                                const fluid::Fields& f, const std::vector<double>& heights);
 
-/// The r-z fields as a VTK RectilinearGrid (x = r, y = 0, z = z) with cell data.
-void write_fields_vtr(const std::string& path, const fluid::Grid& grid, const fluid::Fields& f);
+/// The r-z fields as a VTK RectilinearGrid (x = r, y = 0, z = z) with cell data, in `format`.
+void write_fields_vtr(const std::string& path, const fluid::Grid& grid, const fluid::Fields& f,
+                      VtkFormat format);
 
 }  // namespace pebsim::io
