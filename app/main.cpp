@@ -113,14 +113,15 @@ int main(int argc, char** argv) {
     options.threads = threads;
     options.progress = !quiet;
     options.source_dir = pebsim::simulation::find_source_dir("", argv[0]);
-    if (pebsim::simulation::is_coupled_case(file)) {
+    if (pebsim::io::is_coupled_case(file)) {
       if (check->parsed()) {
         fmt::print("# {}: valid\n{}", case_path, pebsim::simulation::check_coupled_case(file));
         return 0;
       }
-      // 3a. A coupled DEM-CFD-thermal run (it validates the whole case before writing).
+      // 3a. A coupled DEM-CFD-thermal run: the whole case is read and validated first.
+      const pebsim::io::CoupledCase coupled = pebsim::io::read_coupled_case(file);
       pebsim::simulation::install_stop_handler();
-      const auto summary = pebsim::simulation::run_coupled_case(file, options, restart);
+      const auto summary = pebsim::simulation::run_coupled_case(coupled, options, restart);
       fmt::print("\n{} pebbles, {} DEM steps, {:.3f} s simulated in {:.1f} s wall",
                  summary.bed->pebbles, summary.bed->dem_steps, summary.simulated_time_s,
                  summary.wall_time_s);

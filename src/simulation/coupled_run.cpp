@@ -20,6 +20,7 @@
 #include "dem/bed_statistics.hpp"
 #include "dem/insertion.hpp"
 #include "dem/porosity_profile.hpp"
+#include "io/coupled_case.hpp"
 #include "io/coupling_config.hpp"
 #include "io/dem_case.hpp"
 #include "io/field_writers.hpp"
@@ -38,7 +39,7 @@ namespace fs = std::filesystem;
 using coupling::CouplingSettings;
 
 bool is_coupled_case(const io::CaseFile& file) {
-  return file.root().has("coupling");
+  return io::is_coupled_case(file);
 }
 
 namespace {
@@ -47,57 +48,10 @@ namespace {
 const std::set<std::string> checkpoint_files = {"checkpoint.dem", "checkpoint.coupling",
                                                 "checkpoint.json"};
 
-/// Everything read from the case file.
-struct CoupledCase {
-  io::DemCase dem;
-  fluid::FluidSettings fluid;
-  io::CouplingConfig coupling;
-};
-
-void validate(const io::CaseFile& file, const CoupledCase& k) {
-  const auto root = file.root();
-  const auto& c = k.dem;
-  if (root.has("buoyancy"))
-    root.table("buoyancy")
-        .fail_key("enabled",
-                  "a coupled case takes the buoyancy from the coolant pressure (-V_p grad p "
-                  "includes the hydrostatic head); remove the [buoyancy] table");
-  if (c.insertion.method == "file")
-    root.table("dem")
-        .table("insertion")
-        .fail_key("method",
-                  "a coupled run fills with \"random\" or "
-                  "\"lattice\" insertion");
-  const double d = 2.0 * c.pebble.radius;
-  if (std::abs(k.fluid.pebble.diameter - d) > 1e-9 * d)
-    root.table("fluid").fail_key(
-        "pebble_diameter",
-        fmt::format("must equal twice [pebbles] radius = {} m in a coupled case", d));
-  if (std::abs(k.fluid.pebble.density - c.pebble.density) > 1e-9 * c.pebble.density)
-    root.table("properties")
-        .table("pebble")
-        .fail_key("density",
-                  fmt::format("must equal [pebbles] density = {} kg/m^3 in a coupled case",
-                              c.pebble.density));
-  const Vec3 g = c.dem.gravity;
-  if (std::abs(g.x) > 0.0 || std::abs(g.y) > 0.0 ||
-      std::abs(-g.z - k.fluid.flow.gravity) > 1e-9 * k.fluid.flow.gravity)
-    root.table("dem").fail_key(
-        "gravity", fmt::format("must be [0, 0, -{}] (the [fluid] gravity) in a coupled case",
-                               k.fluid.flow.gravity));
-  if (k.coupling.settings.mode == CouplingSettings::Mode::transient &&
-      k.coupling.settings.end_time > c.settle.max_time)
-    root.table("coupling")
-        .fail_key("end_time", fmt::format("exceeds dem.settle.max_time = {} s", c.settle.max_time));
-}
-
 }  // namespace
 
 std::string check_coupled_case(const io::CaseFile& file) {
-  CoupledCase k{io::read_dem_case(file), io::read_fluid_settings(file.root()),
-                io::read_coupling_config(file.root())};
-  file.reject_unknown_keys();
-  validate(file, k);
+  const io::CoupledCase k = io::read_coupled_case(file);
   const fluid::Grid grid(k.dem.cavity, k.coupling.grid);  // fails when it does not cover the cavity
   return io::resolved_toml(k.dem) +
          fmt::format(
@@ -108,19 +62,20 @@ std::string check_coupled_case(const io::CaseFile& file) {
 
 io::RunSummary run_coupled_case(const io::CaseFile& file, const RunOptions& options,
                                 const std::string& restart_dir) {
+  return run_coupled_case(io::read_coupled_case(file), options, restart_dir);
+}
+
+io::RunSummary run_coupled_case(const io::CoupledCase& k, const RunOptions& options,
+                                const std::string& restart_dir) {
   Timer wall;
-  // 1. Read and validate the whole case (and the checkpoint) before anything is written.
-  CoupledCase k{io::read_dem_case(file), io::read_fluid_settings(file.root()),
-                io::read_coupling_config(file.root())};
-  file.reject_unknown_keys();
-  validate(file, k);
+  // 1. The case was read and validated by io; the checkpoint is read before anything is written.
   const io::DemCase& c = k.dem;
   const CouplingSettings& cs = k.coupling.settings;
   const bool transient = cs.mode == CouplingSettings::Mode::transient;
   if (options.threads > 0)
     omp_set_num_threads(options.threads), Eigen::setNbThreads(options.threads);
   const int threads = omp_get_max_threads();
-  const Checkpoint checkpoint(c, k.fluid, k.coupling, file.path());
+  const Checkpoint checkpoint(c, k.fluid, k.coupling, k.path);
 
   dem::DemSystem sys(c.cavity, c.dem);
   coupling::Coupler coupler(fluid::Grid(c.cavity, k.coupling.grid), k.fluid, cs);
@@ -158,7 +113,7 @@ io::RunSummary run_coupled_case(const io::CaseFile& file, const RunOptions& opti
   io::RunSummary summary;
   summary.kind = io::RunKind::coupled;
   summary.case_name = c.name;
-  summary.case_file = file.path();
+  summary.case_file = k.path;
   summary.threads = threads;
 
   coupling::ExchangeReport last;

@@ -1,0 +1,59 @@
+#include "io/coupled_case.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace pebsim::io {
+
+namespace {
+
+void validate(const Table& root, const CoupledCase& k) {
+  const auto& c = k.dem;
+  if (root.has("buoyancy"))
+    root.table("buoyancy")
+        .fail_key("enabled",
+                  "a coupled case takes the buoyancy from the coolant pressure (-V_p grad p "
+                  "includes the hydrostatic head); remove the [buoyancy] table");
+  if (c.insertion.method == "file")
+    root.table("dem")
+        .table("insertion")
+        .fail_key("method", "a coupled run fills with \"random\" or \"lattice\" insertion");
+  const double d = 2.0 * c.pebble.radius;
+  if (std::abs(k.fluid.pebble.diameter - d) > 1e-9 * d)
+    root.table("fluid").fail_key(
+        "pebble_diameter",
+        fmt::format("must equal twice [pebbles] radius = {} m in a coupled case", d));
+  if (std::abs(k.fluid.pebble.density - c.pebble.density) > 1e-9 * c.pebble.density)
+    root.table("properties")
+        .table("pebble")
+        .fail_key("density",
+                  fmt::format("must equal [pebbles] density = {} kg/m^3 in a coupled case",
+                              c.pebble.density));
+  const Vec3 g = c.dem.gravity;
+  if (std::abs(g.x) > 0.0 || std::abs(g.y) > 0.0 ||
+      std::abs(-g.z - k.fluid.flow.gravity) > 1e-9 * k.fluid.flow.gravity)
+    root.table("dem").fail_key(
+        "gravity", fmt::format("must be [0, 0, -{}] (the [fluid] gravity) in a coupled case",
+                               k.fluid.flow.gravity));
+  if (k.coupling.settings.mode == coupling::CouplingSettings::Mode::transient &&
+      k.coupling.settings.end_time > c.settle.max_time)
+    root.table("coupling")
+        .fail_key("end_time", fmt::format("exceeds dem.settle.max_time = {} s", c.settle.max_time));
+}
+
+}  // namespace
+
+bool is_coupled_case(const CaseFile& file) {
+  return file.root().has("coupling");
+}
+
+CoupledCase read_coupled_case(const CaseFile& file) {
+  CoupledCase k{read_dem_case(file), read_fluid_settings(file.root()),
+                read_coupling_config(file.root()), file.path()};
+  file.reject_unknown_keys();
+  validate(file.root(), k);
+  return k;
+}
+
+}  // namespace pebsim::io
