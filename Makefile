@@ -6,6 +6,7 @@ BUILD    ?= build
 JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 CASE     ?= cases/coupled-default.toml
 OUTPUT   ?= results/coupled-default
+CMAKE_ARGS ?=
 PACKAGES := cmake make g++ pkg-config libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev \
             libeigen3-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev python3-numpy \
             python3-matplotlib clang-format zlib1g-dev
@@ -29,7 +30,7 @@ deps:
 	fi
 
 configure: deps
-	@[ -f $(BUILD)/CMakeCache.txt ] || cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	@[ -f $(BUILD)/CMakeCache.txt ] || cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS)
 
 build: configure
 	cmake --build $(BUILD) -j$(JOBS)
