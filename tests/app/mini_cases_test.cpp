@@ -38,7 +38,10 @@ TEST(MiniCases, DemSettleTwinTimesItsDensePhase) {
   const auto s = run_case("dem-settle");
   EXPECT_EQ(s["status"], "completed");
   EXPECT_EQ(s["dense_phase_steps"], 500);
-  EXPECT_GT(s["dense_phase_particle_steps_per_second"].get<double>(), 0.0);
+  // The reported rate is the dense phase's own: pebbles x steps / its wall time.
+  EXPECT_NEAR(s["dense_phase_particle_steps_per_second"].get<double>(),
+              s["pebbles"].get<double>() * 500.0 / s["dense_phase_wall_time_s"].get<double>(),
+              1e-9 * s["dense_phase_particle_steps_per_second"].get<double>());
   EXPECT_EQ(s["threads"], 2);
   EXPECT_GT(s["bulk_packing_fraction"].get<double>(), 0.5);
   EXPECT_LT(s["bulk_packing_fraction"].get<double>(), 0.66);
