@@ -13,6 +13,7 @@ option(PEBSIM_WERROR "Treat warnings as errors" OFF)
 option(PEBSIM_NATIVE "Optimise for the build machine (-march=native)" OFF)
 option(PEBSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(PEBSIM_BUILD_BENCH "Build the Google Benchmark targets" ON)
+option(PEBSIM_SANITIZE "AddressSanitizer + UndefinedBehaviorSanitizer (docs/reliability.md)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(PEBSIM_WERROR)
@@ -20,6 +21,13 @@ if(PEBSIM_WERROR)
 endif()
 if(PEBSIM_NATIVE)
   add_compile_options(-march=native)
+endif()
+if(PEBSIM_SANITIZE)
+  # Every undefined behaviour is fatal (no recover), so a test that hits one fails.
+  set(pebsim_sanitize_flags -fsanitize=address,undefined -fno-sanitize-recover=undefined
+                            -fno-omit-frame-pointer)
+  add_compile_options(${pebsim_sanitize_flags})
+  add_link_options(${pebsim_sanitize_flags})
 endif()
 
 find_package(OpenMP REQUIRED COMPONENTS CXX)

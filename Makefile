@@ -2,15 +2,21 @@
 #   make run    install missing Debian packages, build (Release), run the coupled default case
 #   make test   the same set-up, then the whole test suite (ctest)
 #   make bench  the benchmarks (not part of the tests)
+#   make test-sanitize  the test suite built with ASan + UBSan in build-sanitize/ (docs/reliability.md)
+#   make soak   the soak benchmark bench/soak.py (hours; SOAK_ARGS="--pebbles 2000 --steps 20000")
 BUILD    ?= build
 JOBS     ?= $(shell nproc 2>/dev/null || echo 2)
 CASE     ?= cases/coupled-default.toml
 OUTPUT   ?= results/coupled-default
+SANITIZE_BUILD ?= build-sanitize
+# ctest arguments of test-sanitize (e.g. SANITIZE_CTEST="-LE verification" to leave labels out)
+SANITIZE_CTEST ?=
+SOAK_ARGS ?=
 PACKAGES := cmake make g++ pkg-config libtomlplusplus-dev libcli11-dev libfmt-dev libspdlog-dev \
             libeigen3-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev python3-numpy \
             python3-matplotlib clang-format
 
-.PHONY: all deps configure build run test bench format clean
+.PHONY: all deps configure build run test test-sanitize bench soak format clean
 
 all: build
 
@@ -41,6 +47,20 @@ run: build
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j$(JOBS)
 
+# AddressSanitizer + UndefinedBehaviorSanitizer: any report fails its test (docs/reliability.md).
+test-sanitize: deps
+	@[ -f $(SANITIZE_BUILD)/CMakeCache.txt ] || cmake -S . -B $(SANITIZE_BUILD) \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPEBSIM_SANITIZE=ON -DPEBSIM_BUILD_BENCH=OFF
+	cmake --build $(SANITIZE_BUILD) -j$(JOBS)
+	cd $(SANITIZE_BUILD) && \
+	  ASAN_OPTIONS=detect_leaks=1:halt_on_error=1:abort_on_error=0:detect_stack_use_after_return=0 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tools/sanitize/lsan.supp:print_suppressions=0 \
+	  ctest --output-on-failure -j$(JOBS) $(SANITIZE_CTEST)
+
+soak: build
+	python3 bench/soak.py --binary $(BUILD)/pebsim $(SOAK_ARGS)
+
 bench: build
 	@for b in $(BUILD)/bench/*_bench; do echo "== $$b"; $$b; done
 
@@ -48,4 +68,4 @@ format:
 	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
 
 clean:
-	rm -rf $(BUILD)
+	rm -rf $(BUILD) $(SANITIZE_BUILD)

@@ -11,9 +11,11 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/stop.hpp"
 #include "io/case_file.hpp"
 #include "io/dem_case.hpp"
 #include "simulation/coupled_run.hpp"
@@ -25,6 +27,16 @@ namespace {
 
 std::string default_output(const std::string& case_path) {
   return "results/" + std::filesystem::path(case_path).stem().string();
+}
+
+/// Signals: a stop inside a phase (pebsim::Interrupted) leaves only summary.json; say so. True
+/// when the summary is such a one (then the caller exits with 130).
+bool report_interrupted_phase(const nlohmann::json& summary, const std::string& dir) {
+  if (!summary.contains("interrupted_in_phase")) return false;
+  fmt::print("\ninterrupted in phase {} after {} DEM steps; summary in {}/summary.json\n",
+             summary["interrupted_in_phase"].get<std::string>(), summary.value("dem_steps", 0L),
+             dir);
+  return true;
 }
 
 }  // namespace
@@ -68,7 +80,10 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("[%l] %v");
 
   try {
-    if (flow->parsed()) return pebsim::simulation::run_flow_case(case_path, flow_output, threads);
+    if (flow->parsed()) {
+      pebsim::install_stop_handler();  // SIGINT/SIGTERM: status "interrupted", exit 130
+      return pebsim::simulation::run_flow_case(case_path, flow_output, threads);
+    }
     // 2. Read and validate the case before anything is written.
     pebsim::io::CaseFile file(case_path);
     pebsim::simulation::RunOptions options;
@@ -84,14 +99,15 @@ int main(int argc, char** argv) {
       // 3a. A coupled DEM-CFD-thermal run (it validates the whole case before writing).
       pebsim::simulation::install_stop_handler();
       const auto summary = pebsim::simulation::run_coupled_case(file, options, restart);
+      if (report_interrupted_phase(summary, options.output_dir)) return 130;
       fmt::print(
           "\n{} pebbles, {} DEM steps, {:.3f} s simulated in {:.1f} s wall; outlet {:.2f} K, "
           "max T_s {:.2f} K, pressure drop {:.0f} Pa\n",
           summary["pebbles"].get<long>(), summary["dem_steps"].get<long>(),
           summary["simulated_time_s"].get<double>(), summary["wall_time_s"].get<double>(),
-          summary["outlet_mixed_temperature_k"].get<double>(),
-          summary["max_solid_temperature_k"].get<double>(),
-          summary["pressure_drop_pa"].get<double>());
+          summary.value("outlet_mixed_temperature_k", NAN),  // absent when stopped before
+          summary.value("max_solid_temperature_k", NAN),     // the first exchange
+          summary.value("pressure_drop_pa", NAN));
       fmt::print("results in {}/ (summary.json, fields.csv, pebbles.csv, *.pvd, figures/)\n",
                  options.output_dir);
       return summary["status"] == "interrupted" ? 130 : 0;
@@ -107,6 +123,7 @@ int main(int argc, char** argv) {
     // 3. Run.
     pebsim::simulation::install_stop_handler();
     const auto summary = pebsim::simulation::run_dem_case(c, options);
+    if (report_interrupted_phase(summary, options.output_dir)) return 130;
     // 4. Where the results are.
     fmt::print(
         "\n{} pebbles, {} steps, {:.3f} s simulated in {:.1f} s wall ({:.3g} particle-steps/s)\n",
@@ -119,6 +136,9 @@ int main(int argc, char** argv) {
     fmt::print("results in {}/ (summary.json, pebbles.csv, pebbles.pvd, dem_log.csv, figures/)\n",
                options.output_dir);
     return summary["status"] == "interrupted" ? 130 : 0;
+  } catch (const pebsim::Interrupted&) {
+    fmt::print(stderr, "pebsim: interrupted\n");
+    return 130;
   } catch (const pebsim::Error& e) {
     fmt::print(stderr, "pebsim: error: {}\n", e.what());
     return 2;

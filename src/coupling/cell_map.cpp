@@ -5,6 +5,7 @@
 #include <span>
 
 #include "core/error.hpp"
+#include "core/stop.hpp"
 #include "geometry/sphere_cell_volume.hpp"
 
 namespace pebsim::coupling {
@@ -27,6 +28,7 @@ CellMap map_pebbles(const fluid::Grid& g, const dem::ParticleSet& p, double min_
   std::vector<double> mom_r(nc, 0.0), mom_z(nc, 0.0);
   std::vector<double> ring(nr, 0.0);
   for (std::size_t n = 0; n < p.size(); ++n) {
+    throw_if_stopped();  // per pebble: on a fine grid each costs O(nr) (SIGINT/SIGTERM)
     const Vec3& x = p.position[n];
     const double a = p.radius[n];
     const double rc = std::hypot(x.x, x.y);

@@ -1,10 +1,12 @@
 #include "dem/insertion.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <unordered_map>
 
 #include "core/error.hpp"
+#include "core/stop.hpp"
 
 namespace pebsim::dem {
 
@@ -74,7 +76,9 @@ ParticleSet insert_random(const geometry::Cavity& cavity, const InsertionRegion&
   // Give up after many consecutive misses: the region is as full as random insertion gets.
   const std::int64_t max_misses = 20000;
   std::int64_t misses = 0;
+  StopPoll poll;  // an absurd count or size must not hold off SIGINT/SIGTERM
   while (static_cast<std::int64_t>(out.size()) < count && misses < max_misses) {
+    poll();
     const double r = draw_radius(spec, rng);
     const double x = ux(rng), y = ux(rng), z = uz(rng);
     const Vec3 p{x, y, z};
@@ -98,12 +102,16 @@ ParticleSet insert_lattice(const geometry::Cavity& cavity, const InsertionRegion
   const double jitter = 0.02 * r_max;  // a - 2 jitter > d: no overlaps
   std::uniform_real_distribution<double> uj(-jitter, jitter);
   const double r_wall = cavity.side().r_max();
-  const int side = static_cast<int>(r_wall / a) + 1;
+  // Clamped: an absurdly small radius must not overflow the int (the loop is then endless but
+  // interruptible).
+  const int side = static_cast<int>(std::min(r_wall / a, static_cast<double>(INT_MAX / 4))) + 1;
   ParticleSet out;
+  StopPoll poll;  // SIGINT/SIGTERM: throws Interrupted within a few thousand candidates
   for (double z = region.z_min; z <= region.z_max && static_cast<std::int64_t>(out.size()) < count;
        z += a)
     for (int j = -side; j <= side && static_cast<std::int64_t>(out.size()) < count; ++j)
       for (int i = -side; i <= side && static_cast<std::int64_t>(out.size()) < count; ++i) {
+        poll();
         const double r = draw_radius(spec, rng);
         const Vec3 p{(i + 0.5) * a + uj(rng), (j + 0.5) * a + uj(rng), z + uj(rng)};
         if (!cavity.contains(p, r + jitter)) continue;

@@ -9,6 +9,7 @@
 
 #include "core/binary_io.hpp"
 #include "core/error.hpp"
+#include "core/stop.hpp"
 
 namespace pebsim::dem {
 
@@ -80,6 +81,9 @@ void NeighborList::fill(const std::vector<Vec3>& position, const std::vector<dou
   // pebble order), then copies them into place.
   std::vector<std::vector<std::uint32_t>> found(threads);
   std::vector<std::size_t> first_of(threads, n);
+  // A stop request (SIGINT/SIGTERM) is polled every 4096 pebbles; an exception cannot leave an
+  // OpenMP loop, so each thread skips its remaining pebbles and the throw comes after the loop.
+  int aborted = 0;
 #pragma omp parallel num_threads(threads)
   {
     const int tid = omp_get_thread_num();
@@ -87,8 +91,16 @@ void NeighborList::fill(const std::vector<Vec3>& position, const std::vector<dou
     out.clear();
     out.reserve(8 * (n / threads + 1));
     std::size_t used = 0;
+    bool stop = false;
 #pragma omp for schedule(static)
     for (std::size_t i = 0; i < n; ++i) {
+      if (stop) continue;
+      if ((i & 4095) == 0 && interrupt_pending()) {
+        stop = true;
+#pragma omp atomic write
+        aborted = 1;
+        continue;
+      }
       if (first_of[tid] == n) first_of[tid] = i;
       const Vec3 p = position[i];
       const double ri = radius[i];
@@ -121,6 +133,10 @@ void NeighborList::fill(const std::vector<Vec3>& position, const std::vector<dou
       offsets_[i + 1] = static_cast<std::uint32_t>(used - start);
     }
     out.resize(used);
+  }
+  if (aborted) {  // leave the list empty ("never built"): the next step rebuilds it
+    offsets_.clear(), partners_.clear(), history_.clear(), reference_.clear();
+    throw Interrupted();
   }
   std::partial_sum(offsets_.begin(), offsets_.end(), offsets_.begin());
   partners_.resize(offsets_[n]);

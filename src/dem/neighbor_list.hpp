@@ -31,7 +31,8 @@ class NeighborList {
   double max_displacement2(const std::vector<Vec3>& position) const;
   /// The squared displacement beyond which a rebuild is due.
   double rebuild_distance2() const { return 0.25 * skin_ * skin_; }
-  /// Rebuilds from the current positions, keeping the history of pairs that remain.
+  /// Rebuilds from the current positions, keeping the history of pairs that remain. Throws
+  /// pebsim::Interrupted on a stop request (SIGINT/SIGTERM), leaving the list empty (never built).
   void build(const std::vector<Vec3>& position, const std::vector<double>& radius);
   /// Renumbers pebbles after ParticleSet::permute(order) and rebuilds, keeping history.
   void build_permuted(const std::vector<Vec3>& position, const std::vector<double>& radius,

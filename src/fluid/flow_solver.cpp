@@ -10,6 +10,7 @@
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "core/stop.hpp"
 #include "core/timer.hpp"
 #include "fluid/closures/ergun_drag.hpp"
 #include "fluid/closures/kta_drag.hpp"
@@ -230,6 +231,7 @@ FlowSolver::FlowSolver(Grid grid, FluidSettings settings)
   const double zmid = 0.5 * (core.z_bottom + core.z_top);
   const double gx[3] = {-std::sqrt(0.6), 0.0, std::sqrt(0.6)}, gw[3] = {5.0 / 9, 8.0 / 9, 5.0 / 9};
   for (int j = 0; j < nz; ++j) {
+    throw_if_stopped();  // SIGINT/SIGTERM on a huge grid
     const double za = std::max(grid_.z_face(j), core.z_bottom),
                  zb = std::min(grid_.z_face(j + 1), core.z_top);
     if (zb <= za) continue;
@@ -772,6 +774,7 @@ double energy_solve(const Context& x, SolverState& m, double dt, const SolverSet
   };
   m.anderson.reset();
   for (;;) {
+    throw_if_stopped();
     EnergySystem sys = assemble_energy(x, m, dt);
     const Eigen::VectorXd residual = sys.rhs - sys.a * theta;
     // delta = A^-1 residual by BiCGSTAB, preconditioned by a factorisation of an earlier A:
@@ -886,6 +889,7 @@ SolveReport converge(const Context& x, SolverState& m, double dt) {
   for (int outer = 0; outer < 100; ++outer) {
     int flow_its = 0, energy_its = 0;
     for (;;) {
+      throw_if_stopped();  // SIGINT/SIGTERM: leave the solve (the fields are mid-iteration)
       Timer flow_timer;
       const Residuals fr = flow_iteration(x, m, dt);
       report.flow_time_s += flow_timer.seconds();

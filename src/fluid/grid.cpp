@@ -5,6 +5,7 @@
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
+#include "core/stop.hpp"
 
 namespace pebsim::fluid {
 
@@ -64,9 +65,12 @@ Grid::Grid(const geometry::Cavity& cavity, const GridSpec& spec) : cavity_(cavit
   volume_.assign(nc, 0.0);
   fraction_.assign(nc, 0.0);
   active_.assign(nc, false);
+  // SIGINT/SIGTERM on a huge grid (e.g. dr = 1e-6 m): Interrupted every 4096 cells.
+  StopPoll poll(4096);
   // Cell volumes: integral over z of pi (clamp(R^2) - r_a^2); exact by Simpson on linear R.
   for (int j = 0; j < nz_; ++j) {
     for (int i = 0; i < nr_; ++i) {
+      poll();
       const double ra = r_face(i), rb = r_face(i + 1);
       const auto zs = break_points(wall, z_face(j), z_face(j + 1), {ra, rb});
       double integral = 0.0;
@@ -92,6 +96,7 @@ Grid::Grid(const geometry::Cavity& cavity, const GridSpec& spec) : cavity_(cavit
     radial_area_.assign(radial_face_count(), 0.0);
     for (int j = 0; j < nz_; ++j) {
       for (int i = 1; i < nr_; ++i) {
+        poll();
         if (!active_[cell(i - 1, j)] || !active_[cell(i, j)]) continue;
         const double r = r_face(i);
         const auto zs = break_points(wall, z_face(j), z_face(j + 1), {r});

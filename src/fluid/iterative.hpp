@@ -8,11 +8,14 @@
 #include <cmath>
 #include <deque>
 
+#include "core/stop.hpp"
+
 namespace pebsim::fluid {
 
 /// Preconditioned CG for SPD A, warm-started from x. `precondition(r)` returns M^-1 r. Stops when
 /// the true residual's largest entry is below abs_tol; returns the iterations used, or -1 when
-/// max_iterations did not suffice (x then holds the last iterate).
+/// max_iterations did not suffice (x then holds the last iterate). Throws pebsim::Interrupted on a
+/// stop request (polled every iteration: one atomic load against O(n) work).
 template <class Precondition>
 int preconditioned_cg(const Eigen::SparseMatrix<double>& a, const Eigen::VectorXd& b,
                       Eigen::VectorXd& x, Precondition&& precondition, double abs_tol,
@@ -23,6 +26,7 @@ int preconditioned_cg(const Eigen::SparseMatrix<double>& a, const Eigen::VectorX
   Eigen::VectorXd p = z, q(x.size());
   double rz = r.dot(z);
   for (int it = 1; it <= max_iterations; ++it) {
+    throw_if_stopped();
     q.noalias() = a * p;
     const double pq = p.dot(q);
     if (!(pq > 0.0)) return -1;
@@ -43,7 +47,7 @@ int preconditioned_cg(const Eigen::SparseMatrix<double>& a, const Eigen::VectorX
 
 /// Right-preconditioned BiCGSTAB for A x = b, warm-started from x; stops when ||b - A x||_2 <=
 /// rel_tol ||b||_2 (or abs_tol). Returns the iterations used, or -1 on breakdown or when
-/// max_iterations did not suffice.
+/// max_iterations did not suffice. Throws pebsim::Interrupted on a stop request.
 template <class Precondition>
 int preconditioned_bicgstab(const Eigen::SparseMatrix<double>& a, const Eigen::VectorXd& b,
                             Eigen::VectorXd& x, Precondition&& precondition, double rel_tol,
@@ -55,6 +59,7 @@ int preconditioned_bicgstab(const Eigen::SparseMatrix<double>& a, const Eigen::V
   Eigen::VectorXd p = Eigen::VectorXd::Zero(x.size()), v = p, y, z, s, t;
   double rho = 1.0, alpha = 1.0, omega = 1.0;
   for (int it = 1; it <= max_iterations; ++it) {
+    throw_if_stopped();
     const double rho_new = r0.dot(r);
     if (rho_new == 0.0) return -1;
     const double beta = (rho_new / rho) * (alpha / omega);

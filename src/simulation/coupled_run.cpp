@@ -15,6 +15,7 @@
 #include "core/binary_io.hpp"
 #include "core/error.hpp"
 #include "core/progress.hpp"
+#include "core/stop.hpp"
 #include "core/timer.hpp"
 #include "coupling/coupler.hpp"
 #include "dem/bed_statistics.hpp"
@@ -185,6 +186,25 @@ void read_checkpoint(const fs::path& dir, dem::DemSystem& sys, coupling::Coupler
   cp.read_state(is);
 }
 
+/// Signals: a summary with status "interrupted" (and nothing else) in `dir`.
+void write_interrupted_summary(const fs::path& dir, nlohmann::json summary, const char* phase) {
+  summary["status"] = "interrupted";
+  summary["interrupted_in_phase"] = phase;
+  fs::create_directories(dir);
+  io::write_json((dir / "summary.json").string(), summary);
+}
+
+/// The coolant grid; a stop while it is built (a huge grid) writes the interrupted summary.
+fluid::Grid interruptible_grid(const io::DemCase& c, const CoupledCase& k, const fs::path& dir,
+                               const std::string& case_path) {
+  try {
+    return fluid::Grid(c.cavity, k.coupling.grid);
+  } catch (const Interrupted&) {
+    write_interrupted_summary(dir, {{"case", c.name}, {"case_file", case_path}}, "grid");
+    throw;
+  }
+}
+
 }  // namespace
 
 std::string check_coupled_case(const io::CaseFile& file) {
@@ -218,7 +238,7 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
   const int threads = omp_get_max_threads();
 
   dem::DemSystem sys(c.cavity, c.dem);
-  coupling::Coupler coupler(fluid::Grid(c.cavity, k.coupling.grid), k.fluid, cs);
+  coupling::Coupler coupler(interruptible_grid(c, k, dir, file.path()), k.fluid, cs);
   RunState st;
   st.rng.seed(c.insertion.seed);
   const std::int64_t N = cs.exchange_interval;
@@ -254,6 +274,7 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
   summary["restarted_from"] = restart_dir;
 
   coupling::ExchangeReport last;
+  const char* activity = "dem_step";  // where a stop request throws Interrupted (Signals)
   double dem_seconds = 0.0, exchange_seconds = 0.0;
   const double ke_tol = c.settle.kinetic_energy_per_pebble;
   auto ke_per_pebble = [&] {
@@ -269,6 +290,7 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
   };
   // dt < 0: steady solve; dt == 0: forces from the current fields; dt > 0: advance the fields.
   auto exchange = [&](double dt) {
+    activity = "exchange";
     Timer t;
     if (!transient || !coupler.has_fields()) dt = -1.0;
     last = coupler.exchange(sys, dt);
@@ -283,8 +305,10 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
              static_cast<double>(last.clamped_cells), last.solid_volume_relative_error});
     if (c.output.vtk_interval > 0.0 && sys.time() - last_field_vtk >= c.output.vtk_interval - 1e-12)
       write_field_frame();
+    activity = "dem_step";
   };
   auto insert_batch = [&] {
+    activity = "insertion";
     const auto have = static_cast<std::int64_t>(sys.particles().size());
     const std::size_t before = sys.particles().size();
     if (c.insertion.method == "lattice")
@@ -357,6 +381,19 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
       }
     }
     progress.finish();
+  } catch (const Interrupted&) {
+    // A stop inside an exchange, an insertion or a DEM step (neighbour list): no consistent
+    // state to checkpoint; the last periodic checkpoint (if any) stays valid for --restart.
+    progress.finish();
+    summary["simulated_time_s"] = sys.time();
+    summary["dem_steps"] = sys.steps();
+    summary["pebbles"] = sys.particles().size();
+    summary["wall_time_s"] = wall.seconds();
+    summary["exchanges"] = coupler.exchanges();
+    summary["interrupted_in"] = activity;
+    write_interrupted_summary(dir, summary, phase_name.c_str());
+    summary["status"] = "interrupted";
+    return summary;
   } catch (const Error& e) {
     summary["status"] = "failed";
     summary["error"] = e.what();
@@ -369,7 +406,9 @@ nlohmann::json run_coupled_case(const io::CaseFile& file, const RunOptions& opti
   if (status == "completed") st.phase = Phase::done;
   write_checkpoint(dir, sys, coupler, st, file.path());
 
-  // 4. Results: fields, profiles, pebbles with temperatures, figures, summary.
+  // 4. Results: fields, profiles, pebbles with temperatures, figures, summary (what a stop
+  // asks for: the polls do not throw here).
+  const FinishingScope finishing;
   const auto& P = sys.particles();
   std::vector<double> temperature;
   if (coupler.has_fields()) {

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
+#include "core/stop.hpp"
 #include "core/timer.hpp"
 #include "dem/bed_statistics.hpp"
 #include "dem/porosity_profile.hpp"
@@ -84,6 +85,18 @@ nlohmann::json run_dem_case(const io::DemCase& c, const RunOptions& options) {
                    c.settle.dense_phase_steps, s, dense_rate, threads);
     }
     phase = "done";
+  } catch (const Interrupted&) {
+    // A stop inside a fill or a neighbour-list build: the pebbles are mid-step, so only the
+    // summary is written (a stop between steps ends the stages normally and writes everything).
+    progress.finish();
+    summary["status"] = "interrupted";
+    summary["interrupted_in_phase"] = phase;
+    summary["pebbles"] = sys.particles().size();
+    summary["simulated_time_s"] = sys.time();
+    summary["dem_steps"] = sys.steps();
+    summary["wall_time_s"] = wall.seconds();
+    io::write_json(dir + "/summary.json", summary);
+    return summary;
   } catch (const Error& e) {
     summary["status"] = "failed";
     summary["error"] = e.what();
@@ -94,7 +107,8 @@ nlohmann::json run_dem_case(const io::DemCase& c, const RunOptions& options) {
     throw;
   }
 
-  // 4. Results.
+  // 4. Results (what a stop between steps asks for: the polls do not throw here).
+  const FinishingScope finishing;
   out.log(sys);
   out.vtk(sys);
   io::write_pebbles_csv(dir + "/pebbles.csv", sys.particles(), {});

@@ -17,7 +17,9 @@ struct RunOptions {
 
 /// Runs the case and writes SPEC section 5's DEM outputs into options.output_dir. Returns the
 /// summary. On an error mid-run the files written so far stay, summary.json records the error,
-/// and the pebsim::Error is rethrown.
+/// and the pebsim::Error is rethrown. A stop request (SIGINT/SIGTERM) between steps ends the
+/// stages and writes every result with status "interrupted"; one inside a fill or a neighbour
+/// list build (pebsim::Interrupted) writes summary.json only, with status "interrupted".
 nlohmann::json run_dem_case(const io::DemCase& c, const RunOptions& options);
 
 }  // namespace pebsim::simulation

@@ -2,30 +2,13 @@
 
 #include <spdlog/spdlog.h>
 
-#include <atomic>
 #include <cmath>
-#include <csignal>
 
 #include "core/constants.hpp"
 #include "core/error.hpp"
 #include "dem/insertion.hpp"
 
 namespace pebsim::simulation {
-
-namespace {
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) {
-  g_stop.store(true);
-}
-}  // namespace
-
-bool stop_requested() {
-  return g_stop.load();
-}
-void install_stop_handler() {
-  std::signal(SIGINT, on_signal);
-  std::signal(SIGTERM, on_signal);
-}
 
 void apply_buoyancy(dem::DemSystem& sys, double fluid_density, std::size_t from) {
   auto& p = sys.particles();

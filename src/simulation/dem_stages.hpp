@@ -4,6 +4,7 @@
 #include <functional>
 #include <random>
 
+#include "core/stop.hpp"
 #include "dem/dem_system.hpp"
 #include "io/dem_case.hpp"
 
@@ -16,7 +17,8 @@ using InsertHook = std::function<void(dem::DemSystem&, std::size_t from)>;
 
 /// Inserts the case's pebbles: a lattice at once, or random batches with `batch_interval` of
 /// simulated time between them until all are in. Throws when the region stays full or
-/// settle.max_time passes first. Returns early when a stop is requested.
+/// settle.max_time passes first. Returns early when a stop is requested between steps; throws
+/// pebsim::Interrupted when it comes inside a lattice or random insertion.
 void fill_cavity(dem::DemSystem& sys, const io::DemCase& c, std::mt19937_64& rng,
                  const InsertHook& on_insert, const StepHook& after_step);
 
@@ -28,8 +30,9 @@ std::int64_t settle_bed(dem::DemSystem& sys, const io::SettleConfig& s, const St
 /// Hydrostatic buoyancy of a still coolant on pebbles [from, size): -rho_f V_p g.
 void apply_buoyancy(dem::DemSystem& sys, double fluid_density, std::size_t from);
 
-/// Set by SIGINT/SIGTERM: stages stop at the next step and the caller writes its results.
-bool stop_requested();
-void install_stop_handler();
+/// Set by SIGINT/SIGTERM (core/stop.hpp): stages stop at the next step and the caller writes its
+/// results; the long loops inside a step or a fill throw pebsim::Interrupted.
+using pebsim::install_stop_handler;
+using pebsim::stop_requested;
 
 }  // namespace pebsim::simulation

@@ -9,12 +9,14 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "core/stop.hpp"
 #include "core/timer.hpp"
 #include "fluid/flow_solver.hpp"
 #include "fluid/porosity.hpp"
 #include "io/case_file.hpp"
 #include "io/field_writers.hpp"
 #include "io/flow_config.hpp"
+#include "io/pebble_writers.hpp"
 #include "io/pvd_series.hpp"
 #include "simulation/plots.hpp"
 
@@ -64,9 +66,8 @@ void write_outputs(const fs::path& dir, const io::FlowCase& c, const fluid::Flow
   os << j.dump(2) << '\n';
 }
 
-}  // namespace
-
-int run_flow_case(const std::string& case_path, const std::string& output_dir, int threads) {
+int solve_and_write(const std::string& case_path, const std::string& output_dir, int threads,
+                    fs::path& out_dir) {
   Timer timer;
   // 1. Read and validate the whole case before anything is written.
   io::CaseFile file(case_path);
@@ -79,6 +80,7 @@ int run_flow_case(const std::string& case_path, const std::string& output_dir, i
       (!fs::is_directory(out) || (!fs::is_empty(out) && !fs::exists(out / "summary.json"))))
     fail("output folder '{}' exists and is not a pebsim result; choose another --output",
          out.string());
+  out_dir = out;  // Signals: where run_flow_case writes an interrupted summary
 
   // 2. Build the grid and solver, set the porosity.
   fluid::FlowSolver solver(fluid::Grid(c.cavity, c.grid), c.settings);
@@ -132,6 +134,40 @@ int run_flow_case(const std::string& case_path, const std::string& output_dir, i
     throw;
   }
   return 0;
+}
+
+// --- Signals (docs/reliability.md) --------------------------------------------------------------
+
+/// A stop inside the solve (pebsim::Interrupted) leaves `out` holding only summary.json with
+/// status "interrupted" (the fields are mid-iteration; the temporary folder is already removed).
+void write_interrupted_summary(const fs::path& out, const std::string& case_path, double seconds) {
+  nlohmann::json j;
+  j["case_file"] = case_path;
+  j["status"] = "interrupted";
+  j["interrupted_in_phase"] = "solve";
+  j["wall_time_s"] = seconds;
+  const fs::path tmp =
+      out.parent_path() / fmt::format(".{}.interrupted-{}", out.filename().string(), getpid());
+  fs::remove_all(tmp);
+  fs::create_directories(tmp);
+  io::write_json((tmp / "summary.json").string(), j);
+  fs::remove_all(out);
+  fs::rename(tmp, out);
+}
+
+}  // namespace
+
+int run_flow_case(const std::string& case_path, const std::string& output_dir, int threads) {
+  Timer timer;
+  fs::path out;
+  try {
+    return solve_and_write(case_path, output_dir, threads, out);
+  } catch (const Interrupted&) {
+    if (out.empty()) throw;  // stopped before the case was read: nothing to write
+    write_interrupted_summary(out, case_path, timer.seconds());
+    fmt::print("pebsim flow: interrupted; summary in {}/summary.json\n", out.string());
+    return 130;
+  }
 }
 
 }  // namespace pebsim::simulation

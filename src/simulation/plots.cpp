@@ -1,9 +1,19 @@
 #include "simulation/plots.hpp"
 
+#include <signal.h>
+#include <spawn.h>
 #include <spdlog/spdlog.h>
+#include <sys/wait.h>
 
+#include <cerrno>
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
+#include <thread>
+
+#include "core/stop.hpp"
+
+extern char** environ;
 
 namespace pebsim::simulation {
 
@@ -32,7 +42,36 @@ void draw_figures(const std::string& source_dir, const std::string& output_dir,
     return;
   }
   const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + output_dir + "'";
-  const int rc = std::system(cmd.c_str());
+  if (stop_requested()) {
+    spdlog::info("stopped: no figures drawn (the data files are complete); draw them with: {}",
+                 cmd);
+    return;
+  }
+  // Not std::system: it ignores SIGINT in the caller while the child runs. The script runs as a
+  // child that is polled, and killed on a stop request (SIGINT/SIGTERM, docs/reliability.md).
+  std::string python = "/usr/bin/python3", path = script.string(), dir = output_dir;
+  char* argv[] = {python.data(), path.data(), dir.data(), nullptr};
+  pid_t pid = 0;
+  if (posix_spawn(&pid, python.c_str(), nullptr, nullptr, argv, environ) != 0) {
+    spdlog::warn("cannot start {}: no figures drawn (the data files are complete)", python);
+    return;
+  }
+  int status = 0, rc = -1;
+  for (;;) {
+    const pid_t w = waitpid(pid, &status, WNOHANG);
+    if (w == pid) {
+      rc = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      break;
+    }
+    if (w < 0 && errno != EINTR) break;
+    if (stop_requested()) {
+      kill(pid, SIGTERM);
+      waitpid(pid, &status, 0);
+      spdlog::info("stopped: figures not finished (the data files are complete); redraw: {}", cmd);
+      return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   if (rc != 0)
     spdlog::warn(
         "figure script failed (exit {}): is python3-matplotlib installed? Data files are "
