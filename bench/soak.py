@@ -51,7 +51,9 @@ def make_case(args, path):
     text = set_key(text, "coupling", "exchange_interval", str(args.exchange_interval))
     text = set_key(text, "coupling", "checkpoint_interval", str(args.checkpoint_interval))
     text = set_key(text, "coupling", "stop_at_step", str(args.steps))  # a fixed length
-    text = set_key(text, "coupling", "converged_exchanges", "1000000000")  # never "converged"
+    # Never "converged": the run ends at stop_at_step.
+    text = set_key(text, "coupling", "converged_exchanges", "1000")
+    text = set_key(text, "dem.settle", "kinetic_energy_per_pebble", "1.0e-30")
     text = set_key(text, "output", "vtk_interval", "0.0")
     text = set_key(text, "output", "figures", "false")
     path.write_text(text)
