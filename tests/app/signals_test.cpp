@@ -20,6 +20,13 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// Sanitizer builds run several times slower: the latency bounds scale with them.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kSlack = 4.0;
+#else
+constexpr double kSlack = 1.0;
+#endif
+
 const fs::path kSource = PEBSIM_SOURCE_DIR;
 
 fs::path work_dir(const std::string& name) {
@@ -70,7 +77,7 @@ Outcome interrupt(const std::vector<std::string>& args, int sig, std::chrono::mi
     _exit(127);
   }
   Outcome o;
-  std::this_thread::sleep_for(delay);
+  std::this_thread::sleep_for(delay * kSlack);
   int status = 0;
   if (waitpid(pid, &status, WNOHANG) == pid) {
     ADD_FAILURE() << "pebsim ended before the signal (exit " << WEXITSTATUS(status) << ")";
@@ -107,7 +114,7 @@ TEST(Signals, FlowExits130OnSigint) {
   const Outcome o = interrupt({"flow", c, "--output", (d / "out").string(), "--threads", "1"},
                               SIGINT, std::chrono::milliseconds(1500), d / "out");
   EXPECT_EQ(o.summary.value("status", ""), "interrupted") << o.summary.dump();
-  EXPECT_LT(o.seconds_after, 1.5);
+  EXPECT_LT(o.seconds_after, 1.5 * kSlack);
   EXPECT_FALSE(fs::exists(d / "out" / "fields.csv"));  // mid-solve: nothing but the summary
 }
 
@@ -122,7 +129,7 @@ TEST(Signals, DemRunExits130OnSigtermAndWritesItsResults) {
   EXPECT_EQ(o.summary.value("status", ""), "interrupted") << o.summary.dump();
   EXPECT_GT(o.summary.value("dem_steps", 0), 0);
   EXPECT_TRUE(fs::exists(d / "out" / "pebbles.csv"));  // stopped between steps: full results
-  EXPECT_LT(o.seconds_after, 1.5);
+  EXPECT_LT(o.seconds_after, 1.5 * kSlack);
 }
 
 TEST(Signals, CoupledRunExits130OnSigtermBetweenSteps) {
@@ -131,7 +138,7 @@ TEST(Signals, CoupledRunExits130OnSigtermBetweenSteps) {
   const Outcome o = interrupt({"run", c, "--output", (d / "out").string(), "-q", "-t", "1"},
                               SIGTERM, std::chrono::milliseconds(1500), d / "out");
   EXPECT_EQ(o.summary.value("status", ""), "interrupted") << o.summary.dump();
-  EXPECT_LT(o.seconds_after, 1.5);
+  EXPECT_LT(o.seconds_after, 1.5 * kSlack);
 }
 
 TEST(Signals, CoupledRunExits130OnSigintInsideALongExchange) {
@@ -143,5 +150,5 @@ TEST(Signals, CoupledRunExits130OnSigintInsideALongExchange) {
                               std::chrono::milliseconds(2000), d / "out");
   EXPECT_EQ(o.summary.value("status", ""), "interrupted") << o.summary.dump();
   EXPECT_EQ(o.summary.value("interrupted_in", ""), "exchange") << o.summary.dump();
-  EXPECT_LT(o.seconds_after, 1.5);
+  EXPECT_LT(o.seconds_after, 1.5 * kSlack);
 }

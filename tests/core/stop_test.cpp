@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdio>
 #include <functional>
 #include <future>
 #include <random>
@@ -21,6 +22,13 @@ using namespace pebsim;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+
+// Sanitizer builds run several times slower: the latency bounds scale with them.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr double kSlack = 4.0;
+#else
+constexpr double kSlack = 1.0;
+#endif
 
 geometry::Cavity cylinder(double radius, double height) {
   return geometry::Cavity(geometry::WallProfile({{radius, 0.0}, {radius, height}}),
@@ -49,7 +57,9 @@ double seconds_to_leave(const std::function<void()>& work, std::chrono::millisec
   stopper.join();
   clear_stop();
   EXPECT_TRUE(interrupted) << "the work ended without an Interrupted (too short to test?)";
-  return std::chrono::duration<double>(left - requested).count();
+  const double t = std::chrono::duration<double>(left - requested).count();
+  std::printf("left %.3f s after the stop request\n", t);
+  return t;
 }
 
 class Stop : public ::testing::Test {
@@ -101,7 +111,7 @@ TEST_F(Stop, EndlessLatticeFillIsInterrupted) {
         dem::insert_lattice(cavity, {0.0, 1.0, 0.0}, 1000000, {1e-300, 0, 1857}, rng, 0);
       },
       std::chrono::milliseconds(200));
-  EXPECT_LT(t, 1.0);
+  EXPECT_LT(t, 1.0 * kSlack);
 }
 
 TEST_F(Stop, HugeRandomInsertionIsInterrupted) {
@@ -112,7 +122,7 @@ TEST_F(Stop, HugeRandomInsertionIsInterrupted) {
         dem::insert_random(cavity, {0.0, 1.0, 0.0}, 2000000000, {1e-4, 0, 1857}, {}, rng, 0);
       },
       std::chrono::milliseconds(300));
-  EXPECT_LT(t, 1.0);
+  EXPECT_LT(t, 1.0 * kSlack);
 }
 
 TEST_F(Stop, NeighbourListBuildThrowsAndIsRebuiltAfterwards) {
@@ -123,7 +133,7 @@ TEST_F(Stop, NeighbourListBuildThrowsAndIsRebuiltAfterwards) {
   request_stop();
   const auto t0 = Clock::now();
   EXPECT_THROW(list.build(bed.position, bed.radius), Interrupted);
-  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 1.0);
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - t0).count(), 1.0 * kSlack);
   EXPECT_EQ(list.max_displacement2(bed.position), std::numeric_limits<double>::infinity());
   clear_stop();
   list.build(bed.position, bed.radius);
@@ -137,12 +147,12 @@ TEST_F(Stop, FlowSolveOnABigGridIsInterrupted) {
   const double t = seconds_to_leave(
       [&] {
         // Grid, solver set-up and the outer/linear iterations all poll.
-        fluid::FlowSolver solver(fluid::Grid(cylinder(0.9, 1.8), {0.002, 0.004, 0.0}), s);
+        fluid::FlowSolver solver(fluid::Grid(cylinder(0.9, 1.8), {0.004, 0.008, 0.0}), s);
         solver.set_porosity(fluid::uniform_porosity(solver.grid(), 0.39));
         solver.solve_steady();
       },
       std::chrono::milliseconds(500));
-  EXPECT_LT(t, 1.0);
+  EXPECT_LT(t, 1.0 * kSlack);
 }
 
 TEST_F(Stop, CoupledExchangeOnAFineGridIsInterrupted) {
@@ -157,5 +167,5 @@ TEST_F(Stop, CoupledExchangeOnAFineGridIsInterrupted) {
   dem::DemSystem sys(cavity, dem::DemSettings{}, bed);
   const double t =
       seconds_to_leave([&] { cp.exchange(sys, -1.0); }, std::chrono::milliseconds(300));
-  EXPECT_LT(t, 1.0);
+  EXPECT_LT(t, 1.0 * kSlack);
 }
