@@ -110,7 +110,7 @@ TEST(Signals, FlowExits130OnSigint) {
   const fs::path d = work_dir("flow");
   // A fine grid: the solve takes far longer than the delay.
   const auto c = case_from("mini/fhr-flow-case1.toml", d,
-                           {{"dr = 0.15", "dr = 0.003"}, {"dz = 0.25", "dz = 0.006"}});
+                           {{"dr = 0.15", "dr = 0.006"}, {"dz = 0.25", "dz = 0.012"}});
   const Outcome o = interrupt({"flow", c, "--output", (d / "out").string(), "--threads", "1"},
                               SIGINT, std::chrono::milliseconds(1500), d / "out");
   EXPECT_EQ(o.summary.value("status", ""), "interrupted") << o.summary.dump();
