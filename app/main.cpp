@@ -11,9 +11,11 @@
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <filesystem>
 
 #include "core/error.hpp"
+#include "core/stop.hpp"
 #include "io/case_file.hpp"
 #include "io/dem_case.hpp"
 #include "simulation/coupled_run.hpp"
@@ -47,6 +49,15 @@ std::string one_line(const std::string& s) {
 int user_error(const std::string& message) {
   fmt::print(stderr, "pebsim: error: {}\n", one_line(message));
   return 2;
+}
+
+/// Signals: a stop inside a phase (pebsim::Interrupted) leaves only summary.json; say so. True
+/// when the summary is such a one (then the caller exits with 130).
+bool report_interrupted_phase(const pebsim::io::RunSummary& summary, const std::string& dir) {
+  if (summary.interrupted_in_phase.empty()) return false;
+  fmt::print("\ninterrupted in phase {} after {} DEM steps; summary in {}/summary.json\n",
+             summary.interrupted_in_phase, summary.bed ? summary.bed->dem_steps : 0, dir);
+  return true;
 }
 
 }  // namespace
@@ -103,8 +114,9 @@ int main(int argc, char** argv) {
 
   try {
     if (flow->parsed()) {
-      pebsim::simulation::run_flow_case(case_path, flow_output, threads);
-      return 0;
+      pebsim::install_stop_handler();  // SIGINT/SIGTERM: status "interrupted", exit 130
+      const auto summary = pebsim::simulation::run_flow_case(case_path, flow_output, threads);
+      return summary.status == pebsim::io::RunStatus::interrupted ? 130 : 0;
     }
     // 2. Read and validate the case before anything is written.
     pebsim::io::CaseFile file(case_path);
@@ -122,6 +134,7 @@ int main(int argc, char** argv) {
       const pebsim::io::CoupledCase coupled = pebsim::io::read_coupled_case(file);
       pebsim::simulation::install_stop_handler();
       const auto summary = pebsim::simulation::run_coupled_case(coupled, options, restart);
+      if (report_interrupted_phase(summary, options.output_dir)) return 130;
       fmt::print("\n{} pebbles, {} DEM steps, {:.3f} s simulated in {:.1f} s wall",
                  summary.bed->pebbles, summary.bed->dem_steps, summary.simulated_time_s,
                  summary.wall_time_s);
@@ -145,6 +158,7 @@ int main(int argc, char** argv) {
     // 3. Run.
     pebsim::simulation::install_stop_handler();
     const auto summary = pebsim::simulation::run_dem_case(c, options);
+    if (report_interrupted_phase(summary, options.output_dir)) return 130;
     // 4. Where the results are.
     const pebsim::io::BedSummary& bed = *summary.bed;
     fmt::print(
@@ -156,6 +170,9 @@ int main(int argc, char** argv) {
     fmt::print("results in {}/ (summary.json, pebbles.csv, pebbles.pvd, dem_log.csv, figures/)\n",
                options.output_dir);
     return summary.status == pebsim::io::RunStatus::interrupted ? 130 : 0;
+  } catch (const pebsim::Interrupted&) {
+    fmt::print(stderr, "pebsim: interrupted\n");
+    return 130;
   } catch (const pebsim::Error& e) {
     return user_error(e.what());
   } catch (const std::filesystem::filesystem_error& e) {

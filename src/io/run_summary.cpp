@@ -199,6 +199,8 @@ nlohmann::json to_json(const RunSummary& s) {
   j["status"] = name(s.status);
   if (!s.error.empty()) j["error"] = s.error;
   if (!s.failed_in_phase.empty()) j["failed_in_phase"] = s.failed_in_phase;
+  if (!s.interrupted_in_phase.empty()) j["interrupted_in_phase"] = s.interrupted_in_phase;
+  if (!s.interrupted_in.empty()) j["interrupted_in"] = s.interrupted_in;
   if (!s.case_name.empty()) j["case"] = s.case_name;
   j["case_file"] = s.case_file;
   j["threads"] = s.threads;

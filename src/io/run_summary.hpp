@@ -96,6 +96,10 @@ struct RunSummary {
   RunStatus status = RunStatus::running;
   std::string error;            ///< status failed / not_converged: the message
   std::string failed_in_phase;  ///< status failed: fill, settle, dense, pack, solve, ...
+  /// status interrupted by a stop inside a phase (only summary.json written): fill, settle, ...
+  std::string interrupted_in_phase;
+  std::string interrupted_in;  ///< coupled runs, with interrupted_in_phase: dem_step, insertion,
+                               ///< exchange
   std::string case_name;
   std::string case_file;
   int threads = 0;

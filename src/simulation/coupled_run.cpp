@@ -15,6 +15,7 @@
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
+#include "core/stop.hpp"
 #include "core/timer.hpp"
 #include "coupling/coupler.hpp"
 #include "dem/bed_statistics.hpp"
@@ -117,6 +118,7 @@ io::RunSummary run_coupled_case(const io::CoupledCase& k, const RunOptions& opti
   summary.threads = threads;
 
   coupling::ExchangeReport last;
+  const char* activity = "dem_step";  // where a stop request throws Interrupted (Signals)
   double dem_seconds = 0.0, exchange_seconds = 0.0;
   const double ke_tol = c.settle.kinetic_energy_per_pebble;
   auto ke_per_pebble = [&] {
@@ -133,6 +135,7 @@ io::RunSummary run_coupled_case(const io::CoupledCase& k, const RunOptions& opti
   };
   // dt < 0: steady solve; dt == 0: forces from the current fields; dt > 0: advance the fields.
   auto exchange = [&](double dt) {
+    activity = "exchange";
     Timer t;
     if (!transient || !coupler.has_fields()) dt = -1.0;
     last = coupler.exchange(sys, dt);
@@ -147,8 +150,10 @@ io::RunSummary run_coupled_case(const io::CoupledCase& k, const RunOptions& opti
              static_cast<double>(last.clamped_cells), last.solid_volume_relative_error});
     if (c.output.vtk_interval > 0.0 && sys.time() - last_field_vtk >= c.output.vtk_interval - 1e-12)
       write_field_frame();
+    activity = "dem_step";
   };
   auto insert_batch = [&] {
+    activity = "insertion";
     const auto have = static_cast<std::int64_t>(sys.particles().size());
     const std::size_t before = sys.particles().size();
     if (c.insertion.method == "lattice")
@@ -222,6 +227,19 @@ io::RunSummary run_coupled_case(const io::CoupledCase& k, const RunOptions& opti
       }
     }
     progress.finish();
+  } catch (const Interrupted&) {
+    // A stop inside an exchange, an insertion or a DEM step (neighbour list): no consistent
+    // state to checkpoint; the last periodic checkpoint (if any) stays valid for --restart.
+    progress.finish();
+    const FinishingScope finishing;
+    summary.status = io::RunStatus::interrupted;
+    summary.interrupted_in_phase = phase_name;
+    summary.interrupted_in = activity;
+    summary.simulated_time_s = sys.time();
+    summary.wall_time_s = wall.seconds();
+    summary.bed = io::bed_summary(sys, c.cavity, c.pebble.radius, summary.wall_time_s);
+    io::write_summary(folder.file("summary.json"), summary);
+    return summary;
   } catch (const Error& e) {
     summary.status = io::RunStatus::failed;
     summary.error = e.what();
@@ -235,7 +253,9 @@ io::RunSummary run_coupled_case(const io::CoupledCase& k, const RunOptions& opti
   if (status == io::RunStatus::completed) st.phase = Phase::done;
   checkpoint.write(dir, sys, coupler, st);
 
-  // 4. Results: fields, profiles, pebbles with temperatures, figures, summary.
+  // 4. Results: fields, profiles, pebbles with temperatures, figures, summary (what a stop
+  // asks for: the polls do not throw here).
+  const FinishingScope finishing;
   const auto& P = sys.particles();
   std::vector<double> temperature;
   if (coupler.has_fields()) {

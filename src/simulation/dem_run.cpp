@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "core/progress.hpp"
+#include "core/stop.hpp"
 #include "core/timer.hpp"
 #include "io/pebble_writers.hpp"
 #include "simulation/dem_outputs.hpp"
@@ -89,6 +90,18 @@ io::RunSummary run_dem_case(const io::DemCase& c, const RunOptions& options) {
                    d.steps, d.wall_time_s, d.particle_steps_per_second, threads);
     }
     phase = "done";
+  } catch (const Interrupted&) {
+    // A stop inside a fill or a neighbour-list build: the pebbles are mid-step, so only the
+    // summary is written (a stop between steps ends the stages normally and writes everything).
+    progress.finish();
+    const FinishingScope finishing;
+    summary.status = io::RunStatus::interrupted;
+    summary.interrupted_in_phase = phase;
+    summary.simulated_time_s = sys.time();
+    summary.wall_time_s = wall.seconds();
+    summary.bed = io::bed_summary(sys, c.cavity, c.pebble.radius, summary.wall_time_s);
+    io::write_summary(folder.file("summary.json"), summary);
+    return summary;
   } catch (const Error& e) {
     summary.status = io::RunStatus::failed;
     summary.error = e.what();
@@ -100,7 +113,8 @@ io::RunSummary run_dem_case(const io::DemCase& c, const RunOptions& options) {
     throw;
   }
 
-  // 4. Results.
+  // 4. Results (what a stop between steps asks for: the polls do not throw here).
+  const FinishingScope finishing;
   out.final_state(sys, c.cavity);
   summary.status = stop_requested() ? io::RunStatus::interrupted : io::RunStatus::completed;
   summary.simulated_time_s = sys.time();

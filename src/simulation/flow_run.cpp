@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "core/error.hpp"
+#include "core/stop.hpp"
 #include "core/timer.hpp"
 #include "fluid/flow_solver.hpp"
 #include "fluid/porosity.hpp"
@@ -117,6 +118,15 @@ io::RunSummary run_flow_case(const std::string& case_path, const std::string& ou
         s.pressure_drop_pa, s.frictional_pressure_drop_pa, s.outlet_mixed_temperature_k,
         summary.coolant->max_pebble_surface_temperature_k, s.energy_balance_relative_error,
         out.string());
+  } catch (const Interrupted&) {
+    // A stop inside the solve: the fields are mid-iteration, so only the summary is written.
+    const FinishingScope finishing;
+    summary.status = io::RunStatus::interrupted;
+    summary.interrupted_in_phase = "solve";
+    summary.wall_time_s = timer.seconds();
+    io::write_summary(folder.file("summary.json"), summary);
+    fmt::print("pebsim flow: interrupted; summary in {}/summary.json\n", out.string());
+    return summary;
   } catch (const Error& e) {
     summary.status = io::RunStatus::failed;
     summary.error = e.what();

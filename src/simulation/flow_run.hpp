@@ -10,7 +10,8 @@ namespace pebsim::simulation {
 /// fields_*.vtr + fields.pvd, summary.json and figures/*.png into `output_dir` (empty:
 /// results/<case name>; the policy of io::OutputFolder), and returns the summary. Throws
 /// pebsim::Error for user errors (before anything is written) and for a solve that fails (then
-/// summary.json records the error). `threads` <= 0: default.
+/// summary.json records the error). `threads` <= 0: default. A stop request (SIGINT/SIGTERM,
+/// pebsim::Interrupted) leaves only summary.json, with status "interrupted".
 io::RunSummary run_flow_case(const std::string& case_path, const std::string& output_dir,
                              int threads);
 
