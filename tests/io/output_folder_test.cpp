@@ -13,6 +13,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "core/error.hpp"
 
@@ -302,4 +303,28 @@ TEST(OutputFolderRule, TrailingSlashWorksAndKeepsNothingStale) {
   int entries = 0;
   for (const auto& e : fs::directory_iterator(dir / "out")) entries += e.path().filename() != "x";
   EXPECT_EQ(entries, 0) << "temporary folders left beside the result";
+}
+
+// The concurrent-runs row: two runs started into one --output both exited 0 and mixed their files.
+TEST(OutputFolderRule, ASecondRunIntoAFolderInUseIsRefused) {
+  const fs::path dir = scratch("concurrent");
+  const std::string coupled = src + "/cases/mini/fhr-coupled.toml";
+  // The first run in the background (its pid on stdout); it holds the folder for seconds.
+  std::FILE* pipe = popen(("cd '" + dir.string() + "' && { " + std::string(PEBSIM_BINARY) +
+                           " run '" + coupled + "' -q -t 1 -o out > first.log 2>&1 & echo $!; }")
+                              .c_str(),
+                          "r");
+  ASSERT_NE(pipe, nullptr);
+  long pid = 0;
+  ASSERT_EQ(std::fscanf(pipe, "%ld", &pid), 1);
+  pclose(pipe);
+  for (int k = 0; k < 500 && !fs::exists(dir / "out" / "dem_log.csv"); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const Result second = run_pebsim(dir, "run '" + coupled + "' -q -t 1 -o out");
+  ::kill(static_cast<pid_t>(pid), SIGTERM);
+  for (int k = 0; k < 1000 && ::kill(static_cast<pid_t>(pid), 0) == 0; ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_EQ(second.exit_code, 2) << second.output;
+  EXPECT_NE(second.output.find("another pebsim run is writing into"), std::string::npos)
+      << second.output;
 }
