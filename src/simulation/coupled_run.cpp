@@ -32,6 +32,7 @@
 #include "simulation/checkpoint.hpp"
 #include "simulation/dem_outputs.hpp"
 #include "simulation/dem_stages.hpp"
+#include "simulation/exchange_schedule.hpp"
 #include "simulation/plots.hpp"
 
 namespace pebsim::simulation {
@@ -66,259 +67,283 @@ io::RunSummary run_coupled_case(const io::CaseFile& file, const RunOptions& opti
   return run_coupled_case(io::read_coupled_case(file), options, restart_dir);
 }
 
+namespace {
+
+const char* const coupling_log_header =
+    "time_s,step,exchange,pebbles,kinetic_energy_per_pebble_j,max_porosity_change,"
+    "max_solid_temperature_change_k,pressure_drop_change,pressure_drop_pa,"
+    "frictional_pressure_drop_pa,outlet_mixed_temperature_k,max_solid_temperature_k,"
+    "flow_iterations,exchange_wall_time_s,clamped_cells,solid_volume_relative_error";
+
+/// One coupled run: the modules it owns and its stages (docs/coupling.md). The public function
+/// below reads as the sequence: restore, open outputs, fill/pack/exchange loop, results.
+class CoupledRun {
+ public:
+  CoupledRun(const io::CoupledCase& k, const RunOptions& options, std::string restart_dir)
+      : k_(k),
+        c_(k.dem),
+        options_(options),
+        restart_dir_(std::move(restart_dir)),
+        schedule_(k.coupling.settings, k.dem.settle.kinetic_energy_per_pebble),
+        checkpoint_(k.dem, k.fluid, k.coupling, k.path),
+        sys_(k.dem.cavity, k.dem.dem),
+        coupler_(fluid::Grid(k.dem.cavity, k.coupling.grid), k.fluid, k.coupling.settings) {
+    st_.rng.seed(c_.insertion.seed);
+    batch_steps_ = std::max<std::int64_t>(
+        1, static_cast<std::int64_t>(std::ceil(c_.insertion.batch_interval / sys_.time_step())));
+    max_steps_ = static_cast<std::int64_t>(std::ceil(c_.settle.max_time / sys_.time_step()));
+  }
+
+  /// 1. A restart reads its checkpoint (before anything is written).
+  void restore() {
+    if (restart_dir_.empty()) return;
+    checkpoint_.read(restart_dir_, sys_, coupler_, st_);
+    spdlog::info("resuming from '{}' at step {} (t = {:.4f} s, {} exchanges)", restart_dir_,
+                 sys_.steps(), sys_.time(), coupler_.exchanges());
+  }
+
+  /// 2. The output folder: the earlier result there goes (but the checkpoint this run resumes
+  /// from stays until the run writes its own).
+  void open_outputs() {
+    folder_ = std::make_unique<io::OutputFolder>(options_.output_dir);
+    std::error_code same;
+    const bool in_place =
+        !restart_dir_.empty() && fs::equivalent(fs::path(restart_dir_), folder_->path(), same);
+    folder_->clear_previous(in_place ? checkpoint_files : std::set<std::string>{});
+    for (const std::string& name : checkpoint_files) folder_->file(name);
+    out_ = std::make_unique<DemOutputs>(*folder_, c_.output);
+    field_series_ = std::make_unique<io::PvdSeries>(folder_->file("fields.pvd"));
+    log_ = std::make_unique<io::CsvWriter>(folder_->file("coupling_log.csv"), coupling_log_header);
+    summary_.kind = io::RunKind::coupled;
+    summary_.case_name = c_.name;
+    summary_.case_file = k_.path;
+    summary_.threads = omp_get_max_threads();
+  }
+
+  /// 3. Fill, pack and converge: DEM steps with an exchange every N steps. A failure writes the
+  /// summary and rethrows; a stop inside a phase writes the summary and returns false.
+  bool step_loop() {
+    Progress progress(c_.name, max_steps_);
+    try {
+      while (status_ == io::RunStatus::running) {
+        one_step(progress);
+        if (sys_.steps() >= max_steps_ && status_ == io::RunStatus::running)
+          status_ = st_.phase == Phase::fill ? io::RunStatus::failed : io::RunStatus::not_converged;
+      }
+      progress.finish();
+    } catch (const Interrupted&) {
+      // A stop inside an exchange, an insertion or a DEM step (neighbour list): no consistent
+      // state to checkpoint; the last periodic checkpoint (if any) stays valid for --restart.
+      progress.finish();
+      const FinishingScope finishing;
+      summary_.status = io::RunStatus::interrupted;
+      summary_.interrupted_in_phase = phase_name_;
+      summary_.interrupted_in = activity_;
+      write_partial_summary();
+      return false;
+    } catch (const Error& e) {
+      summary_.status = io::RunStatus::failed;
+      summary_.error = e.what();
+      summary_.failed_in_phase = phase_name_;
+      write_partial_summary();
+      throw;
+    }
+    if (status_ == io::RunStatus::completed) st_.phase = Phase::done;
+    checkpoint_.write(folder_->path(), sys_, coupler_, st_);
+    return true;
+  }
+
+  /// 4. Results: fields, profiles, pebbles with temperatures, the summary, figures (what a stop
+  /// asks for: the polls do not throw here). Throws for a run that failed or did not converge.
+  void write_results() {
+    const FinishingScope finishing;
+    std::vector<double> temperature;
+    if (coupler_.has_fields()) {
+      const auto& cs = k_.coupling.settings;
+      const auto now = coupling::map_pebbles(coupler_.grid(), sys_.particles(), cs.min_porosity,
+                                             cs.max_porosity);
+      temperature = coupling::pebble_temperatures(now, coupler_.solver().fields());
+      const auto& g = coupler_.grid();
+      const auto& f = coupler_.solver().fields();
+      io::write_fields_csv(folder_->file("fields.csv"), g, f);
+      io::write_velocity_radial_csv(folder_->file("velocity_radial.csv"), g, f,
+                                    k_.coupling.profile_heights);
+      if (sys_.time() > last_field_vtk_) write_field_frame();
+    }
+    out_->final_state(sys_, c_.cavity, temperature);
+    fill_summary(temperature);
+    io::write_summary(folder_->file("summary.json"), summary_);
+    if (c_.output.figures)
+      draw_figures(find_source_dir(options_.source_dir, "/proc/self/exe"), *folder_,
+                   "plot_coupled.py");
+    if (!summary_.error.empty()) throw Error(summary_.error);
+  }
+
+  const io::RunSummary& summary() const { return summary_; }
+
+ private:
+  double ke_per_pebble() const {
+    return sys_.energy().kinetic() /
+           static_cast<double>(std::max<std::size_t>(1, sys_.particles().size()));
+  }
+
+  void one_step(Progress& progress) {
+    if (stop_requested() || schedule_.planned_stop(sys_.steps())) {
+      status_ = io::RunStatus::interrupted;
+      return;
+    }
+    if (st_.phase == Phase::fill && sys_.steps() >= st_.next_insert_step) insert();
+    phase_name_ = st_.phase == Phase::fill ? "fill" : "pack";
+    Timer t;
+    sys_.step();
+    dem_seconds_ += t.seconds();
+    out_->maybe(sys_);
+    if (options_.progress && sys_.steps() % 100 == 0)
+      progress.update(sys_.steps(), sys_.time(), sys_.energy().kinetic());
+    if (!schedule_.exchange_due(sys_.steps())) return;
+    exchange(schedule_.regular_solve(coupler_.has_fields()));
+    if (schedule_.checkpoint_due(last_.index))
+      checkpoint_.write(folder_->path(), sys_, coupler_, st_);
+    if (st_.phase == Phase::pack &&
+        schedule_.after_exchange(sys_.time(), ke_per_pebble(), last_, st_.calm_exchanges) ==
+            ExchangeSchedule::Verdict::completed)
+      status_ = io::RunStatus::completed, converged_ = true;
+  }
+
+  void insert() {
+    activity_ = "insertion";
+    insert_batch(sys_, c_, st_.rng, st_.empty_batches);
+    if (static_cast<std::int64_t>(sys_.particles().size()) >= c_.pebble_count)
+      st_.phase = Phase::pack;
+    st_.next_insert_step = sys_.steps() + batch_steps_;
+    exchange(schedule_.insertion_solve(coupler_.has_fields()));
+  }
+
+  void exchange(ExchangeSchedule::Solve solve) {
+    activity_ = "exchange";
+    Timer t;
+    last_ = coupler_.exchange(sys_, coupler_time_step(solve, sys_.time() - st_.last_exchange_time));
+    st_.last_exchange_time = sys_.time();
+    exchange_seconds_ += t.seconds();
+    const auto s = coupler_.solver().summary();
+    log_->row({sys_.time(), static_cast<double>(sys_.steps()), static_cast<double>(last_.index),
+               static_cast<double>(sys_.particles().size()), ke_per_pebble(),
+               last_.max_porosity_change, last_.max_temperature_change, last_.pressure_drop_change,
+               s.pressure_drop_pa, s.frictional_pressure_drop_pa, s.outlet_mixed_temperature_k,
+               s.max_solid_temperature_k, static_cast<double>(last_.solve.flow_iterations),
+               last_.wall_time_s, static_cast<double>(last_.clamped_cells),
+               last_.solid_volume_relative_error});
+    if (c_.output.vtk_interval > 0.0 &&
+        sys_.time() - last_field_vtk_ >= c_.output.vtk_interval - 1e-12)
+      write_field_frame();
+    activity_ = "dem_step";
+  }
+
+  void write_field_frame() {
+    if (!k_.coupling.field_vtk || !coupler_.has_fields()) return;
+    const std::string name = fmt::format("fields_{:06d}.vtr", field_frame_++);
+    io::write_fields_vtr(folder_->file(name), coupler_.grid(), coupler_.solver().fields(),
+                         c_.output.vtk_format);
+    field_series_->add(sys_.time(), name);
+    last_field_vtk_ = sys_.time();
+  }
+
+  void write_partial_summary() {
+    summary_.simulated_time_s = sys_.time();
+    summary_.wall_time_s = wall_.seconds();
+    summary_.bed = io::bed_summary(sys_, c_.cavity, c_.pebble.radius, summary_.wall_time_s);
+    io::write_summary(folder_->file("summary.json"), summary_);
+  }
+
+  void fill_summary(const std::vector<double>& temperature) {
+    const auto& cs = k_.coupling.settings;
+    summary_.status = status_;
+    summary_.simulated_time_s = sys_.time();
+    summary_.wall_time_s = wall_.seconds();
+    summary_.bed = io::bed_summary(sys_, c_.cavity, c_.pebble.radius, summary_.wall_time_s);
+    summary_.cavity = io::cavity_summary(c_.cavity);
+    io::CouplingSummary cj;
+    cj.mode = schedule_.transient() ? "transient" : "steady";
+    cj.exchange_interval_steps = cs.exchange_interval;
+    cj.exchanges = coupler_.exchanges();
+    cj.converged = converged_;
+    cj.converged_exchanges_required = cs.converged_exchanges;
+    cj.kinetic_energy_tolerance_j = schedule_.kinetic_energy_tolerance();
+    cj.porosity_tolerance = cs.porosity_tolerance;
+    cj.temperature_tolerance_k = cs.temperature_tolerance;
+    cj.pressure_tolerance = cs.pressure_tolerance;
+    cj.last_max_porosity_change = last_.max_porosity_change;
+    cj.last_max_solid_temperature_change_k = last_.max_temperature_change;
+    cj.last_pressure_drop_change = last_.pressure_drop_change;
+    cj.solid_volume_relative_error = last_.solid_volume_relative_error;
+    cj.clamped_cells = last_.clamped_cells;
+    if (schedule_.transient()) cj.end_time_s = cs.end_time;
+    for (double t : temperature)
+      cj.max_interpolated_pebble_surface_temperature_k =
+          std::max(cj.max_interpolated_pebble_surface_temperature_k, t);
+    cj.dem_wall_time_s = dem_seconds_;
+    cj.exchange_wall_time_s = exchange_seconds_;
+    cj.restarted_from = restart_dir_;
+    summary_.coupling = cj;
+    if (coupler_.has_fields())
+      summary_.coolant = io::coolant_summary(coupler_.solver(), last_.solve);
+    if (status_ == io::RunStatus::not_converged)
+      summary_.error = fmt::format(
+          "the coupled steady state was not reached by dem.settle.max_time = {} s: kinetic "
+          "energy per pebble {:.3g} J (tolerance {:.3g}), last max porosity change {:.3g} "
+          "(tolerance {:.3g}), T_s change {:.3g} K (tolerance {:.3g}), pressure-drop change "
+          "{:.3g} (tolerance {:.3g}); results and a checkpoint are in '{}': resume with "
+          "--restart and a larger max_time, or loosen [coupling] tolerances",
+          c_.settle.max_time, ke_per_pebble(), schedule_.kinetic_energy_tolerance(),
+          last_.max_porosity_change, cs.porosity_tolerance, last_.max_temperature_change,
+          cs.temperature_tolerance, last_.pressure_drop_change, cs.pressure_tolerance,
+          folder_->path().string());
+    if (status_ == io::RunStatus::failed) {
+      summary_.failed_in_phase = "fill";
+      summary_.error = fmt::format(
+          "dem.settle.max_time = {} s reached while still inserting ({} of {} pebbles in)",
+          c_.settle.max_time, sys_.particles().size(), c_.pebble_count);
+    }
+  }
+
+  const io::CoupledCase& k_;
+  const io::DemCase& c_;
+  const RunOptions& options_;
+  std::string restart_dir_;
+  Timer wall_;
+  ExchangeSchedule schedule_;
+  Checkpoint checkpoint_;
+  dem::DemSystem sys_;
+  coupling::Coupler coupler_;
+  RunState st_;
+  std::int64_t batch_steps_ = 1, max_steps_ = 0;
+  std::unique_ptr<io::OutputFolder> folder_;
+  std::unique_ptr<DemOutputs> out_;
+  std::unique_ptr<io::PvdSeries> field_series_;
+  std::unique_ptr<io::CsvWriter> log_;
+  io::RunSummary summary_;
+  coupling::ExchangeReport last_;
+  io::RunStatus status_ = io::RunStatus::running;
+  bool converged_ = false;
+  std::string phase_name_ = "fill";
+  const char* activity_ = "dem_step";  ///< where a stop request throws Interrupted (Signals)
+  int field_frame_ = 0;
+  double last_field_vtk_ = -1e300;
+  double dem_seconds_ = 0.0, exchange_seconds_ = 0.0;
+};
+
+}  // namespace
+
 io::RunSummary run_coupled_case(const io::CoupledCase& k, const RunOptions& options,
                                 const std::string& restart_dir) {
-  Timer wall;
-  // 1. The case was read and validated by io; the checkpoint is read before anything is written.
-  const io::DemCase& c = k.dem;
-  const CouplingSettings& cs = k.coupling.settings;
-  const bool transient = cs.mode == CouplingSettings::Mode::transient;
   if (options.threads > 0)
     omp_set_num_threads(options.threads), Eigen::setNbThreads(options.threads);
-  const int threads = omp_get_max_threads();
-  const Checkpoint checkpoint(c, k.fluid, k.coupling, k.path);
-
-  dem::DemSystem sys(c.cavity, c.dem);
-  coupling::Coupler coupler(fluid::Grid(c.cavity, k.coupling.grid), k.fluid, cs);
-  RunState st;
-  st.rng.seed(c.insertion.seed);
-  const std::int64_t N = cs.exchange_interval;
-  const auto batch_steps = std::max<std::int64_t>(
-      1, static_cast<std::int64_t>(std::ceil(c.insertion.batch_interval / sys.time_step())));
-  const auto max_steps = static_cast<std::int64_t>(std::ceil(c.settle.max_time / sys.time_step()));
-  if (!restart_dir.empty()) {
-    checkpoint.read(restart_dir, sys, coupler, st);
-    spdlog::info("resuming from '{}' at step {} (t = {:.4f} s, {} exchanges)", restart_dir,
-                 sys.steps(), sys.time(), coupler.exchanges());
-  }
-
-  io::OutputFolder folder(options.output_dir);
-  const fs::path dir = folder.path();
-  // 2. Outputs: the earlier result here goes (but the checkpoint this run resumes from stays
-  // until the run writes its own).
-  std::error_code same_ec;
-  const bool resume_in_place =
-      !restart_dir.empty() && fs::equivalent(fs::path(restart_dir), dir, same_ec);
-  folder.clear_previous(resume_in_place ? checkpoint_files : std::set<std::string>{});
-  for (const std::string& name : checkpoint_files) folder.file(name);
-  DemOutputs out(folder, c.output);
-  io::PvdSeries field_series(folder.file("fields.pvd"));
-  int field_frame = 0;
-  double last_field_vtk = -1e300;
-  io::CsvWriter log(folder.file("coupling_log.csv"),
-                    "time_s,step,exchange,pebbles,kinetic_energy_per_pebble_j,max_porosity_change,"
-                    "max_solid_temperature_change_k,pressure_drop_change,pressure_drop_pa,"
-                    "frictional_pressure_drop_pa,outlet_mixed_temperature_k,"
-                    "max_solid_temperature_k,flow_iterations,exchange_wall_time_s,clamped_cells,"
-                    "solid_volume_relative_error");
-  io::RunSummary summary;
-  summary.kind = io::RunKind::coupled;
-  summary.case_name = c.name;
-  summary.case_file = k.path;
-  summary.threads = threads;
-
-  coupling::ExchangeReport last;
-  const char* activity = "dem_step";  // where a stop request throws Interrupted (Signals)
-  double dem_seconds = 0.0, exchange_seconds = 0.0;
-  const double ke_tol = c.settle.kinetic_energy_per_pebble;
-  auto ke_per_pebble = [&] {
-    return sys.energy().kinetic() /
-           static_cast<double>(std::max<std::size_t>(1, sys.particles().size()));
-  };
-  auto write_field_frame = [&] {
-    if (!k.coupling.field_vtk || !coupler.has_fields()) return;
-    const std::string name = fmt::format("fields_{:06d}.vtr", field_frame++);
-    io::write_fields_vtr(folder.file(name), coupler.grid(), coupler.solver().fields(),
-                         c.output.vtk_format);
-    field_series.add(sys.time(), name);
-    last_field_vtk = sys.time();
-  };
-  // dt < 0: steady solve; dt == 0: forces from the current fields; dt > 0: advance the fields.
-  auto exchange = [&](double dt) {
-    activity = "exchange";
-    Timer t;
-    if (!transient || !coupler.has_fields()) dt = -1.0;
-    last = coupler.exchange(sys, dt);
-    st.last_exchange_time = sys.time();
-    exchange_seconds += t.seconds();
-    const auto s = coupler.solver().summary();
-    log.row({sys.time(), static_cast<double>(sys.steps()), static_cast<double>(last.index),
-             static_cast<double>(sys.particles().size()), ke_per_pebble(), last.max_porosity_change,
-             last.max_temperature_change, last.pressure_drop_change, s.pressure_drop_pa,
-             s.frictional_pressure_drop_pa, s.outlet_mixed_temperature_k, s.max_solid_temperature_k,
-             static_cast<double>(last.solve.flow_iterations), last.wall_time_s,
-             static_cast<double>(last.clamped_cells), last.solid_volume_relative_error});
-    if (c.output.vtk_interval > 0.0 && sys.time() - last_field_vtk >= c.output.vtk_interval - 1e-12)
-      write_field_frame();
-    activity = "dem_step";
-  };
-  auto insert_batch = [&] {
-    activity = "insertion";
-    const auto have = static_cast<std::int64_t>(sys.particles().size());
-    const std::size_t before = sys.particles().size();
-    if (c.insertion.method == "lattice")
-      sys.add(dem::insert_lattice(c.cavity, c.insertion.region, c.pebble_count - have, c.pebble,
-                                  st.rng, have));
-    else
-      sys.add(dem::insert_random(c.cavity, c.insertion.region, c.pebble_count - have, c.pebble,
-                                 sys.particles(), st.rng, have));
-    if (sys.particles().size() == before) {
-      if (++st.empty_batches > 50)
-        fail(
-            "dem.insertion: no room for more pebbles after {} of {} were inserted: the region "
-            "[z_min, z_max] stays full; widen it or insert fewer pebbles",
-            before, c.pebble_count);
-    } else {
-      st.empty_batches = 0;
-    }
-    if (static_cast<std::int64_t>(sys.particles().size()) >= c.pebble_count) st.phase = Phase::pack;
-    st.next_insert_step = sys.steps() + batch_steps;
-    exchange(0.0);
-  };
-
-  Progress progress(c.name, max_steps);
-  io::RunStatus status = io::RunStatus::running;
-  std::string phase_name = "fill";
-  bool converged = false;
-  try {
-    // 3. Fill, pack and converge: DEM steps with an exchange every N steps.
-    while (true) {
-      if (stop_requested() || (cs.stop_at_step > 0 && sys.steps() >= cs.stop_at_step)) {
-        status = io::RunStatus::interrupted;
-        break;
-      }
-      if (st.phase == Phase::fill && sys.steps() >= st.next_insert_step) insert_batch();
-      phase_name = st.phase == Phase::fill ? "fill" : "pack";
-      Timer t;
-      sys.step();
-      dem_seconds += t.seconds();
-      out.maybe(sys);
-      if (options.progress && sys.steps() % 100 == 0)
-        progress.update(sys.steps(), sys.time(), sys.energy().kinetic());
-      if (sys.steps() % N == 0) {
-        exchange(sys.time() - st.last_exchange_time);
-        if (cs.checkpoint_interval > 0 && last.index % cs.checkpoint_interval == 0)
-          checkpoint.write(dir, sys, coupler, st);
-        if (st.phase == Phase::pack) {
-          if (transient) {
-            if (sys.time() >= cs.end_time - 1e-12) {
-              status = io::RunStatus::completed, converged = true;
-              break;
-            }
-          } else {
-            const double ke = ke_per_pebble();
-            if (!std::isfinite(ke))
-              fail("kinetic energy became {} at t = {:.6g} s; reduce dem.time_step", ke,
-                   sys.time());
-            const bool calm = ke < ke_tol && last.max_porosity_change < cs.porosity_tolerance &&
-                              last.max_temperature_change < cs.temperature_tolerance &&
-                              last.pressure_drop_change < cs.pressure_tolerance;
-            st.calm_exchanges = calm ? st.calm_exchanges + 1 : 0;
-            if (st.calm_exchanges >= cs.converged_exchanges) {
-              status = io::RunStatus::completed, converged = true;
-              break;
-            }
-          }
-        }
-      }
-      if (sys.steps() >= max_steps) {
-        status = st.phase == Phase::fill ? io::RunStatus::failed : io::RunStatus::not_converged;
-        break;
-      }
-    }
-    progress.finish();
-  } catch (const Interrupted&) {
-    // A stop inside an exchange, an insertion or a DEM step (neighbour list): no consistent
-    // state to checkpoint; the last periodic checkpoint (if any) stays valid for --restart.
-    progress.finish();
-    const FinishingScope finishing;
-    summary.status = io::RunStatus::interrupted;
-    summary.interrupted_in_phase = phase_name;
-    summary.interrupted_in = activity;
-    summary.simulated_time_s = sys.time();
-    summary.wall_time_s = wall.seconds();
-    summary.bed = io::bed_summary(sys, c.cavity, c.pebble.radius, summary.wall_time_s);
-    io::write_summary(folder.file("summary.json"), summary);
-    return summary;
-  } catch (const Error& e) {
-    summary.status = io::RunStatus::failed;
-    summary.error = e.what();
-    summary.failed_in_phase = phase_name;
-    summary.simulated_time_s = sys.time();
-    summary.wall_time_s = wall.seconds();
-    summary.bed = io::bed_summary(sys, c.cavity, c.pebble.radius, summary.wall_time_s);
-    io::write_summary(folder.file("summary.json"), summary);
-    throw;
-  }
-  if (status == io::RunStatus::completed) st.phase = Phase::done;
-  checkpoint.write(dir, sys, coupler, st);
-
-  // 4. Results: fields, profiles, pebbles with temperatures, figures, summary (what a stop
-  // asks for: the polls do not throw here).
-  const FinishingScope finishing;
-  const auto& P = sys.particles();
-  std::vector<double> temperature;
-  if (coupler.has_fields()) {
-    const auto now = coupling::map_pebbles(coupler.grid(), P, cs.min_porosity, cs.max_porosity);
-    temperature = coupling::pebble_temperatures(now, coupler.solver().fields());
-    const auto& g = coupler.grid();
-    const auto& f = coupler.solver().fields();
-    io::write_fields_csv(folder.file("fields.csv"), g, f);
-    io::write_velocity_radial_csv(folder.file("velocity_radial.csv"), g, f,
-                                  k.coupling.profile_heights);
-    if (sys.time() > last_field_vtk) write_field_frame();
-  }
-  out.final_state(sys, c.cavity, temperature);
-  summary.status = status;
-  summary.simulated_time_s = sys.time();
-  summary.wall_time_s = wall.seconds();
-  summary.bed = io::bed_summary(sys, c.cavity, c.pebble.radius, summary.wall_time_s);
-  summary.cavity = io::cavity_summary(c.cavity);
-  io::CouplingSummary cj;
-  cj.mode = transient ? "transient" : "steady";
-  cj.exchange_interval_steps = N;
-  cj.exchanges = coupler.exchanges();
-  cj.converged = converged;
-  cj.converged_exchanges_required = cs.converged_exchanges;
-  cj.kinetic_energy_tolerance_j = ke_tol;
-  cj.porosity_tolerance = cs.porosity_tolerance;
-  cj.temperature_tolerance_k = cs.temperature_tolerance;
-  cj.pressure_tolerance = cs.pressure_tolerance;
-  cj.last_max_porosity_change = last.max_porosity_change;
-  cj.last_max_solid_temperature_change_k = last.max_temperature_change;
-  cj.last_pressure_drop_change = last.pressure_drop_change;
-  cj.solid_volume_relative_error = last.solid_volume_relative_error;
-  cj.clamped_cells = last.clamped_cells;
-  if (transient) cj.end_time_s = cs.end_time;
-  for (double t : temperature)
-    cj.max_interpolated_pebble_surface_temperature_k =
-        std::max(cj.max_interpolated_pebble_surface_temperature_k, t);
-  cj.dem_wall_time_s = dem_seconds;
-  cj.exchange_wall_time_s = exchange_seconds;
-  cj.restarted_from = restart_dir;
-  summary.coupling = cj;
-  if (coupler.has_fields()) summary.coolant = io::coolant_summary(coupler.solver(), last.solve);
-  if (status == io::RunStatus::not_converged)
-    summary.error = fmt::format(
-        "the coupled steady state was not reached by dem.settle.max_time = {} s: kinetic energy "
-        "per pebble {:.3g} J (tolerance {:.3g}), last max porosity change {:.3g} (tolerance "
-        "{:.3g}), T_s change {:.3g} K (tolerance {:.3g}), pressure-drop change {:.3g} (tolerance "
-        "{:.3g}); results and a checkpoint are in '{}': resume with --restart and a larger "
-        "max_time, or loosen [coupling] tolerances",
-        c.settle.max_time, ke_per_pebble(), ke_tol, last.max_porosity_change, cs.porosity_tolerance,
-        last.max_temperature_change, cs.temperature_tolerance, last.pressure_drop_change,
-        cs.pressure_tolerance, dir.string());
-  if (status == io::RunStatus::failed) {
-    summary.failed_in_phase = "fill";
-    summary.error = fmt::format(
-        "dem.settle.max_time = {} s reached while still inserting ({} of {} pebbles in)",
-        c.settle.max_time, P.size(), c.pebble_count);
-  }
-  io::write_summary(folder.file("summary.json"), summary);
-  if (c.output.figures)
-    draw_figures(find_source_dir(options.source_dir, "/proc/self/exe"), folder, "plot_coupled.py");
-  if (!summary.error.empty()) throw Error(summary.error);
-  return summary;
+  CoupledRun run(k, options, restart_dir);
+  run.restore();          // 1. the checkpoint of a restart
+  run.open_outputs();     // 2. the output folder (nothing is written before)
+  if (run.step_loop())    // 3. fill, pack, exchange to the coupled steady state or the end time
+    run.write_results();  // 4. fields, profiles, pebbles, summary, figures
+  return run.summary();
 }
 
 }  // namespace pebsim::simulation

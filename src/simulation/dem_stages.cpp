@@ -17,6 +17,28 @@ void apply_buoyancy(dem::DemSystem& sys, double fluid_density, std::size_t from)
   sys.invalidate();
 }
 
+std::size_t insert_batch(dem::DemSystem& sys, const io::DemCase& c, std::mt19937_64& rng,
+                         std::int64_t& empty_batches) {
+  const auto have = static_cast<std::int64_t>(sys.particles().size());
+  const std::size_t before = sys.particles().size();
+  if (c.insertion.method == "lattice")
+    sys.add(dem::insert_lattice(c.cavity, c.insertion.region, c.pebble_count - have, c.pebble, rng,
+                                have));
+  else
+    sys.add(dem::insert_random(c.cavity, c.insertion.region, c.pebble_count - have, c.pebble,
+                               sys.particles(), rng, have));
+  const std::size_t added = sys.particles().size() - before;
+  if (added > 0) {
+    empty_batches = 0;
+  } else if (++empty_batches > 50) {
+    fail(
+        "dem.insertion: no room for more pebbles after {} of {} were inserted: the region "
+        "[z_min, z_max] stays full; widen it or insert fewer pebbles",
+        before, c.pebble_count);
+  }
+  return added;
+}
+
 void fill_cavity(dem::DemSystem& sys, const io::DemCase& c, std::mt19937_64& rng,
                  const InsertHook& on_insert, const StepHook& after_step) {
   auto inserted = [&] { return static_cast<std::int64_t>(sys.particles().size()); };
@@ -26,30 +48,19 @@ void fill_cavity(dem::DemSystem& sys, const io::DemCase& c, std::mt19937_64& rng
     if (on_insert) on_insert(sys, before);
     return;
   }
+  std::int64_t empty_batches = 0;
   if (c.insertion.method == "lattice") {
     const std::size_t before = sys.particles().size();
-    sys.add(dem::insert_lattice(c.cavity, c.insertion.region, c.pebble_count - inserted(), c.pebble,
-                                rng, inserted()));
+    insert_batch(sys, c, rng, empty_batches);
     if (on_insert) on_insert(sys, before);
     return;
   }
   const auto batch_steps =
       static_cast<std::int64_t>(std::ceil(c.insertion.batch_interval / sys.time_step()));
-  int empty_batches = 0;
   while (inserted() < c.pebble_count && !stop_requested()) {
     const std::size_t before = sys.particles().size();
-    sys.add(dem::insert_random(c.cavity, c.insertion.region, c.pebble_count - inserted(), c.pebble,
-                               sys.particles(), rng, inserted()));
+    insert_batch(sys, c, rng, empty_batches);
     if (on_insert) on_insert(sys, before);
-    if (sys.particles().size() == before) {
-      if (++empty_batches > 50)
-        fail(
-            "dem.insertion: no room for more pebbles after {} of {} were inserted: the region "
-            "[z_min, z_max] stays full; widen it or insert fewer pebbles",
-            before, c.pebble_count);
-    } else {
-      empty_batches = 0;
-    }
     if (inserted() == c.pebble_count) break;
     for (std::int64_t k = 0; k < batch_steps && !stop_requested(); ++k) {
       sys.step();

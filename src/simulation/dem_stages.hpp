@@ -15,6 +15,12 @@ using StepHook = std::function<void(dem::DemSystem&)>;
 /// Called for pebbles [from, size) right after they are inserted (e.g. to give them body forces).
 using InsertHook = std::function<void(dem::DemSystem&, std::size_t from)>;
 
+/// One insertion batch: the lattice (all at once) or one random batch of the pebbles still to
+/// come. Counts batches that found no room in `empty_batches` (part of a run's state) and throws
+/// after 50 in a row. Returns the pebbles added. The one batch of both the DEM and coupled runs.
+std::size_t insert_batch(dem::DemSystem& sys, const io::DemCase& c, std::mt19937_64& rng,
+                         std::int64_t& empty_batches);
+
 /// Inserts the case's pebbles: a lattice at once, or random batches with `batch_interval` of
 /// simulated time between them until all are in. Throws when the region stays full or
 /// settle.max_time passes first. Returns early when a stop is requested between steps; throws

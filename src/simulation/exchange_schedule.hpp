@@ -1,0 +1,63 @@
+#pragma once
+/// When a coupled run exchanges, checkpoints, stops and has converged (docs/coupling.md): the
+/// schedule of [coupling], apart from the driver that carries it out.
+#include <cstdint>
+
+#include "coupling/coupler.hpp"
+
+namespace pebsim::simulation {
+
+class ExchangeSchedule {
+ public:
+  /// What an exchange solves.
+  enum class Solve {
+    steady,      ///< the fields to their steady state
+    forces_only  ///< nothing: forces from the current fields (right after an insertion)
+    ,
+    advance  ///< the fields by the simulated time since the last exchange (transient runs)
+  };
+  /// Where the run stands after an exchange in the pack phase.
+  enum class Verdict { go_on, completed };
+
+  /// `kinetic_energy_tolerance`: dem.settle.kinetic_energy_per_pebble [J].
+  ExchangeSchedule(const coupling::CouplingSettings& settings, double kinetic_energy_tolerance);
+
+  /// An exchange after every `exchange_interval` DEM steps.
+  bool exchange_due(std::int64_t step) const { return step % settings_.exchange_interval == 0; }
+  /// What a regular exchange solves: steady runs, and a transient run's first solve, go to the
+  /// steady state.
+  Solve regular_solve(bool has_fields) const {
+    return transient() && has_fields ? Solve::advance : Solve::steady;
+  }
+  /// What the exchange right after an insertion batch solves.
+  Solve insertion_solve(bool has_fields) const {
+    return transient() && has_fields ? Solve::forces_only : Solve::steady;
+  }
+  /// A checkpoint after every `checkpoint_interval` exchanges (0: at the end only).
+  bool checkpoint_due(std::int64_t exchange_index) const {
+    return settings_.checkpoint_interval > 0 && exchange_index % settings_.checkpoint_interval == 0;
+  }
+  /// `stop_at_step` reached (a test's or a user's planned stop).
+  bool planned_stop(std::int64_t step) const {
+    return settings_.stop_at_step > 0 && step >= settings_.stop_at_step;
+  }
+  /// After an exchange of the pack phase: transient runs end at end_time; steady runs when every
+  /// tolerance held for converged_exchanges exchanges in a row (`calm_exchanges` counts them and
+  /// is part of the checkpointed state). Throws pebsim::Error for a non-finite kinetic energy.
+  Verdict after_exchange(double time, double kinetic_energy_per_pebble,
+                         const coupling::ExchangeReport& report,
+                         std::int64_t& calm_exchanges) const;
+
+  bool transient() const { return settings_.mode == coupling::CouplingSettings::Mode::transient; }
+  const coupling::CouplingSettings& settings() const { return settings_; }
+  double kinetic_energy_tolerance() const { return kinetic_energy_tolerance_; }
+
+ private:
+  coupling::CouplingSettings settings_;
+  double kinetic_energy_tolerance_;
+};
+
+/// The Coupler's time-step argument for a solve: < 0 steady, 0 forces only, > 0 advance by dt.
+double coupler_time_step(ExchangeSchedule::Solve solve, double since_last_exchange);
+
+}  // namespace pebsim::simulation

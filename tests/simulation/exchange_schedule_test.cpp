@@ -1,0 +1,102 @@
+// The exchange schedule of a coupled run (simulation/exchange_schedule.hpp).
+#include "simulation/exchange_schedule.hpp"
+
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "core/error.hpp"
+
+using namespace pebsim;
+using simulation::ExchangeSchedule;
+
+namespace {
+
+coupling::CouplingSettings steady() {
+  coupling::CouplingSettings s;
+  s.exchange_interval = 400;
+  s.porosity_tolerance = 2e-3;
+  s.temperature_tolerance = 0.05;
+  s.pressure_tolerance = 1e-3;
+  s.converged_exchanges = 3;
+  return s;
+}
+
+coupling::ExchangeReport calm() {
+  coupling::ExchangeReport r;
+  r.max_porosity_change = 1e-3;
+  r.max_temperature_change = 0.01;
+  r.pressure_drop_change = 1e-4;
+  return r;
+}
+
+}  // namespace
+
+TEST(ExchangeSchedule, ExchangesEveryIntervalAndCheckpointsEveryKExchanges) {
+  auto s = steady();
+  s.checkpoint_interval = 5;
+  s.stop_at_step = 1200;
+  const ExchangeSchedule sched(s, 1e-5);
+  EXPECT_TRUE(sched.exchange_due(800));
+  EXPECT_FALSE(sched.exchange_due(801));
+  EXPECT_TRUE(sched.checkpoint_due(10));
+  EXPECT_FALSE(sched.checkpoint_due(11));
+  EXPECT_FALSE(sched.planned_stop(1199));
+  EXPECT_TRUE(sched.planned_stop(1200));
+  s.checkpoint_interval = 0;
+  s.stop_at_step = 0;
+  const ExchangeSchedule end_only(s, 1e-5);
+  EXPECT_FALSE(end_only.checkpoint_due(10));
+  EXPECT_FALSE(end_only.planned_stop(1000000));
+}
+
+TEST(ExchangeSchedule, SteadyRunConvergesAfterConsecutiveCalmExchanges) {
+  const ExchangeSchedule sched(steady(), 1e-5);
+  std::int64_t calm_count = 0;
+  EXPECT_EQ(sched.after_exchange(1.0, 1e-6, calm(), calm_count), ExchangeSchedule::Verdict::go_on);
+  EXPECT_EQ(sched.after_exchange(1.1, 1e-6, calm(), calm_count), ExchangeSchedule::Verdict::go_on);
+  // One restless exchange (porosity still moving) starts the count again.
+  auto moving = calm();
+  moving.max_porosity_change = 5e-3;
+  EXPECT_EQ(sched.after_exchange(1.2, 1e-6, moving, calm_count), ExchangeSchedule::Verdict::go_on);
+  EXPECT_EQ(calm_count, 0);
+  // So does a bed that still moves (kinetic energy above dem.settle's tolerance).
+  sched.after_exchange(1.3, 1e-6, calm(), calm_count);
+  EXPECT_EQ(sched.after_exchange(1.4, 2e-5, calm(), calm_count), ExchangeSchedule::Verdict::go_on);
+  EXPECT_EQ(calm_count, 0);
+  for (int k = 0; k < 2; ++k) sched.after_exchange(1.5, 1e-6, calm(), calm_count);
+  EXPECT_EQ(sched.after_exchange(1.6, 1e-6, calm(), calm_count),
+            ExchangeSchedule::Verdict::completed);
+  EXPECT_EQ(calm_count, 3);
+  EXPECT_THROW(
+      sched.after_exchange(1.7, std::numeric_limits<double>::quiet_NaN(), calm(), calm_count),
+      Error);
+}
+
+TEST(ExchangeSchedule, TransientRunEndsAtItsEndTimeWhateverTheFields) {
+  auto s = steady();
+  s.mode = coupling::CouplingSettings::Mode::transient;
+  s.end_time = 2.0;
+  const ExchangeSchedule sched(s, 1e-5);
+  std::int64_t calm_count = 0;
+  auto moving = calm();
+  moving.max_porosity_change = 0.5;
+  EXPECT_EQ(sched.after_exchange(1.99, 1.0, moving, calm_count), ExchangeSchedule::Verdict::go_on);
+  EXPECT_EQ(sched.after_exchange(2.0, 1.0, moving, calm_count),
+            ExchangeSchedule::Verdict::completed);
+}
+
+TEST(ExchangeSchedule, WhatEachExchangeSolves) {
+  const ExchangeSchedule st(steady(), 1e-5);
+  EXPECT_EQ(st.regular_solve(true), ExchangeSchedule::Solve::steady);
+  EXPECT_EQ(st.insertion_solve(true), ExchangeSchedule::Solve::steady);
+  auto s = steady();
+  s.mode = coupling::CouplingSettings::Mode::transient;
+  const ExchangeSchedule tr(s, 1e-5);
+  EXPECT_EQ(tr.regular_solve(false), ExchangeSchedule::Solve::steady);  // first fields: steady
+  EXPECT_EQ(tr.regular_solve(true), ExchangeSchedule::Solve::advance);
+  EXPECT_EQ(tr.insertion_solve(true), ExchangeSchedule::Solve::forces_only);
+  EXPECT_LT(simulation::coupler_time_step(ExchangeSchedule::Solve::steady, 0.02), 0.0);
+  EXPECT_EQ(simulation::coupler_time_step(ExchangeSchedule::Solve::forces_only, 0.02), 0.0);
+  EXPECT_EQ(simulation::coupler_time_step(ExchangeSchedule::Solve::advance, 0.02), 0.02);
+}
