@@ -17,6 +17,47 @@
 
 namespace pebsim::simulation {
 
+namespace {
+
+/// Says whether and when the bed settled (a warning when it did not).
+void report_settling(const dem::DemSystem& sys, const io::SettleConfig& settle,
+                     std::int64_t settled_step) {
+  if (settled_step < 0 && !stop_requested()) {
+    const double ke = sys.energy().kinetic() /
+                      static_cast<double>(std::max<std::size_t>(1, sys.particles().size()));
+    if (sys.steps() < settle.check_interval)
+      spdlog::warn(
+          "dem.settle.max_time = {} s ended the run after {} steps, before the first settle "
+          "check (dem.settle.check_interval = {} steps); kinetic energy per pebble {:.3g} J "
+          "(threshold {:.3g} J); results are of a bed not checked for settling",
+          settle.max_time, sys.steps(), settle.check_interval, ke,
+          settle.kinetic_energy_per_pebble);
+    else
+      spdlog::warn(
+          "the bed did not settle within dem.settle.max_time = {} s: at the last check the "
+          "kinetic energy per pebble was still >= {:.3g} J (now {:.3g} J); results are of an "
+          "unsettled bed",
+          settle.max_time, settle.kinetic_energy_per_pebble, ke);
+  } else if (settled_step >= 0)
+    spdlog::info("settled at t = {:.3f} s (step {})", sys.time(), settled_step);
+}
+
+/// The timed dense phase on the settled bed (the benchmark of SPEC section 7).
+io::DensePhaseSummary timed_dense_phase(dem::DemSystem& sys, std::int64_t steps, int threads) {
+  Timer t;
+  for (std::int64_t k = 0; k < steps && !stop_requested(); ++k) sys.step();
+  io::DensePhaseSummary d;
+  d.steps = steps;
+  d.wall_time_s = t.seconds();
+  d.particle_steps_per_second =
+      static_cast<double>(sys.particles().size()) * static_cast<double>(d.steps) / d.wall_time_s;
+  spdlog::info("dense phase: {} steps in {:.2f} s = {:.3g} particle-steps/s on {} threads", d.steps,
+               d.wall_time_s, d.particle_steps_per_second, threads);
+  return d;
+}
+
+}  // namespace
+
 io::RunSummary run_dem_case(const io::DemCase& c, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
   const int threads = omp_get_max_threads();
@@ -56,38 +97,12 @@ io::RunSummary run_dem_case(const io::DemCase& c, const RunOptions& options) {
     phase = "settle";
     settled_step = settle_bed(sys, c.settle, after_step);
     progress.finish();
-    if (settled_step < 0 && !stop_requested()) {
-      const double ke = sys.energy().kinetic() /
-                        static_cast<double>(std::max<std::size_t>(1, sys.particles().size()));
-      if (sys.steps() < c.settle.check_interval)
-        spdlog::warn(
-            "dem.settle.max_time = {} s ended the run after {} steps, before the first settle "
-            "check (dem.settle.check_interval = {} steps); kinetic energy per pebble {:.3g} J "
-            "(threshold {:.3g} J); results are of a bed not checked for settling",
-            c.settle.max_time, sys.steps(), c.settle.check_interval, ke,
-            c.settle.kinetic_energy_per_pebble);
-      else
-        spdlog::warn(
-            "the bed did not settle within dem.settle.max_time = {} s: at the last check the "
-            "kinetic energy per pebble was still >= {:.3g} J (now {:.3g} J); results are of an "
-            "unsettled bed",
-            c.settle.max_time, c.settle.kinetic_energy_per_pebble, ke);
-    } else if (settled_step >= 0)
-      spdlog::info("settled at t = {:.3f} s (step {})", sys.time(), settled_step);
+    report_settling(sys, c.settle, settled_step);
 
     // 3. Dense phase: timed steps on the settled bed (the benchmark of SPEC section 7).
     if (c.settle.dense_phase_steps > 0 && !stop_requested()) {
       phase = "dense";
-      Timer t;
-      for (std::int64_t k = 0; k < c.settle.dense_phase_steps && !stop_requested(); ++k) sys.step();
-      io::DensePhaseSummary d;
-      d.steps = c.settle.dense_phase_steps;
-      d.wall_time_s = t.seconds();
-      d.particle_steps_per_second = static_cast<double>(sys.particles().size()) *
-                                    static_cast<double>(d.steps) / d.wall_time_s;
-      summary.dense_phase = d;
-      spdlog::info("dense phase: {} steps in {:.2f} s = {:.3g} particle-steps/s on {} threads",
-                   d.steps, d.wall_time_s, d.particle_steps_per_second, threads);
+      summary.dense_phase = timed_dense_phase(sys, c.settle.dense_phase_steps, threads);
     }
     phase = "done";
   } catch (const Interrupted&) {
