@@ -9,6 +9,7 @@
 ///               "mindlin":         k_t = 8 G* sqrt(R* delta)                   (Mindlin 1949)
 ///               damped like the normal direction with S_t = k_t while sticking.
 /// Pebble-wall contacts use the same law with R* = R_i and m* = m_i.
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,11 @@ struct ContactLaw {
 
   /// Elastic energy stored in the normal spring, (8/15) E* sqrt(R*) delta^(5/2) [J].
   double normal_energy(double effective_radius, double overlap) const;
+  /// Elastic energy stored in the tangential spring of history xi, k_t |xi|^2 / 2 [J].
+  double tangential_energy(double effective_radius, double overlap, const Vec3& history) const {
+    return 0.5 * tangential_stiffness_factor * std::sqrt(effective_radius * overlap) *
+           norm2(history);
+  }
   /// Hertz collision time of a head-on impact at relative speed v [s] (Johnson 1985).
   double hertz_contact_time(double effective_radius, double effective_mass, double speed) const;
 };

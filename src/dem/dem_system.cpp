@@ -5,10 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 #include <utility>
 
 #include "core/binary_io.hpp"
 #include "core/error.hpp"
+#include "dem/contact.hpp"
 
 namespace pebsim::dem {
 
@@ -18,17 +20,6 @@ double rayleigh_time_step(double radius, double density, const Material& m) {
 }
 
 namespace {
-// Rotates a contact's tangential history into the current tangent plane, keeping its length
-// (the contact frame turns with the pebbles). Skipped when the normal part is negligible.
-inline void keep_in_tangent_plane(Vec3& h, const Vec3& n) {
-  const double hn = dot(h, n);
-  const double h2 = norm2(h);
-  if (hn * hn <= 1e-16 * h2) return;
-  h -= n * hn;
-  const double h2new = h2 - hn * hn;
-  if (h2new > 0.0) h *= std::sqrt(h2 / h2new);
-}
-
 Vec3 box_min_of(const geometry::Cavity& c, double margin) {
   const double r = c.side().r_max() + margin;
   return {-r, -r, c.z_bottom() - margin};
@@ -193,29 +184,21 @@ void DemSystem::find_wall_hits(std::size_t i, WallBlock& hits) {
 }
 
 void DemSystem::evaluate_wall_hits(WallBlock& hits) const {
-  // Same law as the pairs, with R* = R_i, m* = m_i.
   hits.size_results();
+  const auto& P = particles_;
   for (std::size_t q = 0; q < hits.size(); ++q) {
     const std::size_t i = hits.pebble[q];
-    const Vec3 vi = particles_.velocity[i], wi = particles_.angular_velocity[i];
     const std::size_t e = alike_ ? 0 : i;  // alike pebbles: element 0
-    const double ri = particles_.radius[e], mi = particles_.mass[e];
-    const Vec3 nrm{hits.nx[q], hits.ny[q], hits.nz[q]};
-    const double overlap = hits.overlap[q];
-    const double ai = ri - overlap;
-    const Vec3 vrel = vi - cross(wi * ai, nrm);
-    const double vn = dot(vrel, nrm);
-    const Vec3 vt = vrel - nrm * vn;
+    const ContactBody pebble{P.position[i], P.velocity[i], P.angular_velocity[i], P.radius[e],
+                             P.mass[e]};
+    const WallBody wall{Vec3{hits.nx[q], hits.ny[q], hits.nz[q]}, hits.overlap[q]};
     // A contact without a slot (a fifth simultaneous one) starts its spring afresh.
-    Vec3 h = hits.slot[q] >= 0 ? wall_history_[hits.slot[q]] : Vec3{};
-    keep_in_tangent_plane(h, nrm);
-    Vec3 ft;
-    const double fn = wall_law_.evaluate(ri, mi, overlap, vn, vt, settings_.time_step, h, ft);
-    const Vec3 force = nrm * fn + ft;
-    const Vec3 torque = cross(nrm, ft) * ai;  // the torque on the pebble is minus this
-    hits.fx[q] = force.x, hits.fy[q] = force.y, hits.fz[q] = force.z;
+    const Vec3 h = hits.slot[q] >= 0 ? wall_history_[hits.slot[q]] : Vec3{};
+    const ContactResult c = wall_contact(wall_law_, pebble, wall, h, settings_.time_step);
+    const Vec3 torque = -c.torque_i;  // WallBlock holds minus the torque on the pebble
+    hits.fx[q] = c.force.x, hits.fy[q] = c.force.y, hits.fz[q] = c.force.z;
     hits.tx[q] = torque.x, hits.ty[q] = torque.y, hits.tz[q] = torque.z;
-    hits.hx[q] = h.x, hits.hy[q] = h.y, hits.hz[q] = h.z;
+    hits.hx[q] = c.history.x, hits.hy[q] = c.history.y, hits.hz[q] = c.history.z;
   }
 }
 
@@ -263,8 +246,7 @@ void DemSystem::find_foreign_ends(int threads) {
   foreign_key_ = {list_.builds(), threads, static_cast<std::int64_t>(n)};
 }
 
-template <int half_kicks, bool drift>
-double DemSystem::sweep(int moved, bool initialised) {
+int DemSystem::prepare_sweep(int moved) {
   if (update_neighbors(moved) || !forces_valid_) alike_ = all_alike();
   const std::size_t n = particles_.size();
   const int threads = n >= parallel_threshold ? omp_get_max_threads() : 1;
@@ -279,209 +261,236 @@ double DemSystem::sweep(int moved, bool initialised) {
     torque_buffer_.assign(n * (threads - 1), Vec3{});
   }
   wall_force_buffer_.assign(threads, Vec3{});
-  const bool vector_kernel = uses_vector_kernel();
-  if (vector_kernel && pair_blocks_.size() != static_cast<std::size_t>(threads))
+  if (uses_vector_kernel() && pair_blocks_.size() != static_cast<std::size_t>(threads))
     pair_blocks_.resize(threads);
   if (wall_blocks_.size() != static_cast<std::size_t>(threads)) wall_blocks_.resize(threads);
-  const double dt = settings_.time_step;
-  const Vec3* x = particles_.position.data();
-  const Vec3* v = particles_.velocity.data();
-  const Vec3* w = particles_.angular_velocity.data();
-  const double* rad = particles_.radius.data();
-  const double* mass = particles_.mass.data();
+  return threads;
+}
+
+PairInput DemSystem::pair_input(const ContactLaw& pl) {
+  const auto& P = particles_;
+  PairInput in;
+  in.position = P.position.data(), in.velocity = P.velocity.data();
+  in.angular_velocity = P.angular_velocity.data();
+  in.radius = P.radius.data(), in.mass = P.mass.data(), in.pebbles = P.size();
+  in.offsets = list_.offsets().data(), in.partner = list_.partners().data();
+  in.pairs = list_.pair_count();
+  in.history = list_.history().data();  // updated in place
+  in.law = &pl, in.dt = settings_.time_step;
+  in.force = P.force.data(), in.torque = P.torque.data();
+  if (alike_) {
+    // The formulas of pair_geometry (dem/contact.hpp) with ri = rj and mi = mj: the same numbers.
+    const double r = P.radius[0], m = P.mass[0], rsum = r + r, msum = m + m;
+    const double inv = 1.0 / (rsum * msum);
+    in.uniform = true;
+    in.uniform_radius = r;
+    in.uniform_effective_radius = r * r * msum * inv;
+    in.uniform_effective_mass = m * m * rsum * inv;
+  }
+  return in;
+}
+
+WallInput DemSystem::wall_input(const ContactLaw& wl) const {
+  const auto& P = particles_;
+  return WallInput{P.velocity.data(),
+                   P.angular_velocity.data(),
+                   P.radius.data(),
+                   P.mass.data(),
+                   wall_history_.data(),
+                   &wl,
+                   settings_.time_step,
+                   alike_,
+                   alike_ ? P.radius[0] : 0.0,
+                   alike_ ? P.mass[0] : 0.0};
+}
+
+DemSystem::SweepThread DemSystem::begin_thread(int threads, bool initialised) {
+  const std::size_t n = particles_.size();
+  SweepThread s;
+  s.tid = omp_get_thread_num();
+  // Every pass of a step uses the same static partition (contiguous blocks), so each thread
+  // keeps the same pebbles (and their cache lines) from forces to kick to forces.
+  std::tie(s.first, s.last) = static_block(n, threads, s.tid);
+  s.f = particles_.force.data();
+  s.t = particles_.torque.data();
+  if (s.tid + 1 < threads) {
+    s.fb = force_buffer_.data() + s.tid * n;
+    s.tb = torque_buffer_.data() + s.tid * n;
+  }
+  // This thread's first pebbles up to `deferred_end` are partners of earlier threads' pebbles:
+  // they are complete, and may move, only once those threads are done.
+  // At least eight: the kernel loads the owners' data eight pebbles at a time, and the unused
+  // lanes of the previous thread's last load must not see pebbles that move meanwhile.
+  s.deferred_end = s.tid > 0 ? s.first + 8 : s.first;
+  for (int q = 0; q < s.tid; ++q) s.deferred_end = std::max(s.deferred_end, foreign_end_[q]);
+  s.deferred_end = std::min(s.deferred_end, s.last);
+  if (!initialised)  // nobody else adds into this thread's pebbles in place
+    for (std::size_t i = s.first; i < s.last; ++i) {
+      s.f[i] = settings_.gravity * particles_.mass[i] + particles_.external_force[i];
+      s.t[i] = Vec3{};
+    }
+  return s;
+}
+
+template <int half_kicks, bool drift>
+void DemSystem::kick_block(SweepThread& s, std::size_t i0, std::size_t i1) {
+  // Pebbles [i0, i1) after their pairs and walls: no later contribution of this step reaches
+  // them (a pair (i, j) is listed under i < j), so they are kicked (and drifted) now, while their
+  // data is in the cache.
+  if constexpr (half_kicks > 0)
+    s.vmax2 = std::max(s.vmax2, kick_pebbles<half_kicks, drift>(std::max(i0, s.deferred_end), i1));
+}
+
+void DemSystem::add_walls(SweepThread& s, std::size_t i0, std::size_t i1, const WallInput* walls) {
+  // Found, evaluated back to back (independent contacts in a row overlap their square-root
+  // chains), then added.
+  WallBlock& hits = wall_blocks_[s.tid];
+  hits.clear();
+  for (std::size_t i = i0; i < i1; ++i)
+    if (near_wall_[i]) find_wall_hits(i, hits);
+  if (hits.size() == 0) return;
+  if (walls)
+    evaluate_wall_block(*walls, hits);
+  else
+    evaluate_wall_hits(hits);
+  add_wall_hits(hits, s.f, s.t, s.wall_sum);
+}
+
+template <int half_kicks, bool drift>
+void DemSystem::vector_sweep(SweepThread& s, const PairInput& pairs, const WallInput& walls) {
+  // Blocks of whole pebbles with at most PairBlock::capacity listed pairs: the vector passes
+  // evaluate the block's touching pairs, then the results are added pair by pair.
+  const std::uint32_t* off = list_.offsets().data();
+  const std::size_t n = particles_.size();
+  const std::size_t prefetch_gap = list_.max_partner_gap() + 64;
+  PairBlock& block = pair_blocks_[s.tid];
+  PairInput block_input = pairs;  // with this thread's prefetch range
+  static_assert(PairBlock::capacity >= max_partners, "a pebble's partners must fit a block");
+  for (std::size_t i0 = s.first; i0 < s.last;) {
+    std::size_t i1 = i0;
+    while (i1 < s.last && off[i1 + 1] - off[i0] <= PairBlock::capacity) {
+      if (off[i1 + 1] - off[i1] > max_partners) s.too_many_partners = true;
+      ++i1;
+    }
+    if (i1 == i0) {  // one pebble with more partners than a block holds: a blown-up bed
+      s.too_many_partners = true;
+      ++i0;
+      continue;
+    }
+    // Pebbles become partners j before they become owners i: the kernel fetches their data
+    // into the cache one list gap ahead of the owners (the hardware prefetchers do not reach
+    // that far), spread over its loop (a burst of misses would stall it).
+    block_input.prefetch_first = std::min(n, i0 + prefetch_gap);
+    block_input.prefetch_last = std::min(n, i1 + prefetch_gap);
+    block_input.prefetch_own_last = s.last;
+    // The wall slots of the next block's pebbles near a wall (a sparse pattern the hardware
+    // does not follow).
+    for (std::size_t i = i1; i < std::min(s.last, i1 + (i1 - i0)); ++i)
+      if (near_wall_[i]) {
+        __builtin_prefetch(wall_feature_.data() + i * max_wall_contacts, 1);
+        __builtin_prefetch(wall_history_.data() + i * max_wall_contacts, 1);
+        __builtin_prefetch(wall_history_.data() + i * max_wall_contacts + 3, 1);
+      }
+    evaluate_pair_block(block_input, i0, i1, block);
+    accumulate_pairs(block, pairs.uniform, s.f, s.t, s.last, s.fb, s.tb, pairs.history);
+    add_walls(s, i0, i1, &walls);
+    kick_block<half_kicks, drift>(s, i0, i1);
+    i0 = i1;
+  }
+}
+
+void DemSystem::scalar_pairs(SweepThread& s, std::size_t i, const ContactLaw& law) {
+  const auto& P = particles_;
+  const Vec3 *x = P.position.data(), *v = P.velocity.data(), *w = P.angular_velocity.data();
+  const double *rad = P.radius.data(), *mass = P.mass.data();
   const std::uint32_t* off = list_.offsets().data();
   const std::uint32_t* nbr = list_.partners().data();
   Vec3* hist = list_.history().data();
-  const ContactLaw pl = pebble_law_;
-  PairInput input;
-  input.position = x, input.velocity = v, input.angular_velocity = w;
-  input.radius = rad, input.mass = mass, input.pebbles = n;
-  input.offsets = off, input.partner = nbr, input.pairs = list_.pair_count();
-  input.history = hist, input.law = &pl, input.dt = dt;
-  input.force = particles_.force.data(), input.torque = particles_.torque.data();
-  if (alike_) {
-    // The pair formulas below with ri = rj and mi = mj, so the numbers are the same.
-    const double r = rad[0], m = mass[0], rsum = r + r, msum = m + m;
-    const double inv = 1.0 / (rsum * msum);
-    input.uniform = true;
-    input.uniform_radius = r;
-    input.uniform_effective_radius = r * r * msum * inv;
-    input.uniform_effective_mass = m * m * rsum * inv;
+  const double dt = settings_.time_step;
+  const ContactBody bi{x[i], v[i], w[i], rad[i], mass[i]};
+  // Pass 1, branch-free: which list partners touch i (about two in three in a dense bed).
+  std::uint32_t touching[max_partners];
+  std::uint32_t count = 0;
+  const std::uint32_t begin = off[i], end = off[i + 1];
+  for (std::uint32_t k = begin; k < end && count < max_partners; ++k) {
+    const std::uint32_t j = nbr[k];
+    touching[count] = k;
+    count += spheres_touch(bi.position, bi.radius, x[j], rad[j]) ? 1u : 0u;
   }
-  const ContactLaw wl = wall_law_;
-  const WallInput wall_input{v,
-                             w,
-                             rad,
-                             mass,
-                             wall_history_.data(),
-                             &wl,
-                             dt,
-                             alike_,
-                             alike_ ? rad[0] : 0.0,
-                             alike_ ? mass[0] : 0.0};
+  if (end - begin > max_partners) s.too_many_partners = true;  // reported after the sweep
+  // Pass 2: the reference contact on the touching pairs only; the others lose their history.
+  std::uint32_t next_touching = 0;
+  for (std::uint32_t k = begin; k < end; ++k) {
+    if (next_touching >= count || touching[next_touching] != k) {
+      hist[k] = Vec3{};
+      continue;
+    }
+    ++next_touching;
+    const std::uint32_t j = nbr[k];
+    const ContactResult c = pair_contact(law, bi, {x[j], v[j], w[j], rad[j], mass[j]}, hist[k], dt);
+    hist[k] = c.history;
+    s.f[i] += c.force;
+    s.t[i] += c.torque_i;
+    Vec3* fj = j < s.last ? s.f : s.fb;  // a later thread's pebble: into the buffer
+    Vec3* tj = j < s.last ? s.t : s.tb;
+    fj[j] -= c.force;
+    tj[j] += c.torque_j;
+  }
+}
+
+template <int half_kicks, bool drift>
+void DemSystem::scalar_sweep(SweepThread& s) {
+  constexpr std::size_t block_pebbles = 64;
+  const ContactLaw law = pebble_law_;  // a copy: constants no store of the loop can alias
+  for (std::size_t i0 = s.first; i0 < s.last; i0 += block_pebbles) {
+    const std::size_t i1 = std::min(s.last, i0 + block_pebbles);
+    for (std::size_t i = i0; i < i1; ++i) scalar_pairs(s, i, law);
+    add_walls(s, i0, i1, nullptr);
+    kick_block<half_kicks, drift>(s, i0, i1);
+  }
+}
+
+void DemSystem::add_deferred(const SweepThread& s) {
+  const std::size_t n = particles_.size();
+  for (std::size_t i = s.first; i < s.deferred_end; ++i)
+    for (int q = 0; q < s.tid; ++q)
+      if (i < foreign_end_[q]) {
+        s.f[i] += force_buffer_[q * n + i];
+        s.t[i] += torque_buffer_[q * n + i];
+        force_buffer_[q * n + i] = Vec3{};
+        torque_buffer_[q * n + i] = Vec3{};
+      }
+}
+
+template <int half_kicks, bool drift>
+double DemSystem::sweep(int moved, bool initialised) {
+  const int threads = prepare_sweep(moved);
+  const bool vector_kernel = uses_vector_kernel();
+  const ContactLaw pl = pebble_law_, wl = wall_law_;  // copies the kernels read
+  const PairInput pairs = pair_input(pl);
+  const WallInput walls = wall_input(wl);
   bool too_many_partners = false;
   double vmax2 = 0.0;
-  const std::size_t prefetch_gap = list_.max_partner_gap() + 64;
-
 #pragma omp parallel num_threads(threads) reduction(|| : too_many_partners) reduction(max : vmax2)
   {
-    const int tid = omp_get_thread_num();
-    // Every pass of a step uses the same static partition (contiguous blocks), so each thread
-    // keeps the same pebbles (and their cache lines) from forces to kick to forces.
-    const auto [first, last] = static_block(n, threads, tid);
-    Vec3* f = particles_.force.data();
-    Vec3* t = particles_.torque.data();
-    Vec3* fb = tid + 1 < threads ? force_buffer_.data() + tid * n : nullptr;
-    Vec3* tb = tid + 1 < threads ? torque_buffer_.data() + tid * n : nullptr;
-    // This thread's first pebbles up to `deferred_end` are partners of earlier threads' pebbles:
-    // they are complete, and may move, only once those threads are done.
-    // At least eight: the kernel loads the owners' data eight pebbles at a time, and the unused
-    // lanes of the previous thread's last load must not see pebbles that move meanwhile.
-    std::size_t deferred_end = tid > 0 ? first + 8 : first;
-    for (int q = 0; q < tid; ++q) deferred_end = std::max(deferred_end, foreign_end_[q]);
-    deferred_end = std::min(deferred_end, last);
-    Vec3 wall_sum{};
-    WallBlock& hits = wall_blocks_[tid];
-    // The wall contacts of pebbles [i0, i1): found, evaluated back to back (independent contacts
-    // in a row overlap their square-root chains), then added.
-    auto add_walls = [&](std::size_t i0, std::size_t i1, bool vector) {
-      hits.clear();
-      for (std::size_t i = i0; i < i1; ++i)
-        if (near_wall_[i]) find_wall_hits(i, hits);
-      if (hits.size() == 0) return;
-      if (vector)
-        evaluate_wall_block(wall_input, hits);
-      else
-        evaluate_wall_hits(hits);
-      add_wall_hits(hits, f, t, wall_sum);
-    };
-    // Pebbles [i0, i1) after their pairs and walls: no later contribution of this step reaches
-    // them (a pair (i, j) is listed under i < j), so they are kicked (and drifted) now, while their
-    // data is in the cache.
-    auto kick_done = [&](std::size_t i0, std::size_t i1) {
-      if constexpr (half_kicks > 0)
-        vmax2 = std::max(vmax2, kick_pebbles<half_kicks, drift>(std::max(i0, deferred_end), i1));
-    };
-    if (!initialised)  // nobody else adds into this thread's pebbles in place
-      for (std::size_t i = first; i < last; ++i) {
-        f[i] = settings_.gravity * mass[i] + particles_.external_force[i];
-        t[i] = Vec3{};
-      }
+    SweepThread s = begin_thread(threads, initialised);
     // Both paths add the contributions in the same order: per pebble every pair in list order
     // (a pair adds to both its pebbles), then its walls, then what earlier threads added.
-    if (vector_kernel) {
-      // Blocks of whole pebbles with at most PairBlock::capacity listed pairs: the vector passes
-      // evaluate the block's touching pairs, then the results are added pair by pair.
-      PairBlock& block = pair_blocks_[tid];
-      PairInput block_input = input;  // with this thread's prefetch range
-      static_assert(PairBlock::capacity >= max_partners, "a pebble's partners must fit a block");
-      for (std::size_t i0 = first; i0 < last;) {
-        std::size_t i1 = i0;
-        while (i1 < last && off[i1 + 1] - off[i0] <= PairBlock::capacity) {
-          if (off[i1 + 1] - off[i1] > max_partners) too_many_partners = true;
-          ++i1;
-        }
-        if (i1 == i0) {  // one pebble with more partners than a block holds: a blown-up bed
-          too_many_partners = true;
-          ++i0;
-          continue;
-        }
-        // Pebbles become partners j before they become owners i: the kernel fetches their data
-        // into the cache one list gap ahead of the owners (the hardware prefetchers do not reach
-        // that far), spread over its loop (a burst of misses would stall it).
-        block_input.prefetch_first = std::min(n, i0 + prefetch_gap);
-        block_input.prefetch_last = std::min(n, i1 + prefetch_gap);
-        block_input.prefetch_own_last = last;
-        // The wall slots of the next block's pebbles near a wall (a sparse pattern the hardware
-        // does not follow).
-        for (std::size_t i = i1; i < std::min(last, i1 + (i1 - i0)); ++i)
-          if (near_wall_[i]) {
-            __builtin_prefetch(wall_feature_.data() + i * max_wall_contacts, 1);
-            __builtin_prefetch(wall_history_.data() + i * max_wall_contacts, 1);
-            __builtin_prefetch(wall_history_.data() + i * max_wall_contacts + 3, 1);
-          }
-        evaluate_pair_block(block_input, i0, i1, block);
-        accumulate_pairs(block, input.uniform, f, t, last, fb, tb, hist);
-        add_walls(i0, i1, true);
-        kick_done(i0, i1);
-        i0 = i1;
-      }
-    } else {
-      constexpr std::size_t block_pebbles = 64;
-      for (std::size_t i0 = first; i0 < last; i0 += block_pebbles) {
-        const std::size_t i1 = std::min(last, i0 + block_pebbles);
-        for (std::size_t i = i0; i < i1; ++i) {
-          const Vec3 xi = x[i], vi = v[i], wi = w[i];
-          const double ri = rad[i], mi = mass[i];
-          // Pass 1, branch-free: which list partners touch i (about two in three in a dense bed).
-          std::uint32_t touching[max_partners];
-          std::uint32_t count = 0;
-          const std::uint32_t begin = off[i], end = off[i + 1];
-          for (std::uint32_t k = begin; k < end && count < max_partners; ++k) {
-            const std::uint32_t j = nbr[k];
-            const double rsum = ri + rad[j];
-            touching[count] = k;
-            count += norm2(xi - x[j]) < rsum * rsum ? 1u : 0u;
-          }
-          if (end - begin > max_partners) too_many_partners = true;  // reported after the loop
-          // Pass 2: the contact law on the touching pairs only; others lose their history.
-          std::uint32_t next_touching = 0;
-          for (std::uint32_t k = begin; k < end; ++k) {
-            if (next_touching >= count || touching[next_touching] != k) {
-              hist[k] = Vec3{};
-              continue;
-            }
-            ++next_touching;
-            const std::uint32_t j = nbr[k];
-            const Vec3 d = xi - x[j];
-            const double dist2 = norm2(d);
-            const double rsum = ri + rad[j];
-            const double dist = std::sqrt(dist2);
-            const Vec3 nrm = d * (1.0 / dist);  // from j to i
-            const double overlap = rsum - dist;
-            const double ai = ri - 0.5 * overlap, aj = rad[j] - 0.5 * overlap;
-            const Vec3 vrel = vi - v[j] - cross(wi * ai + w[j] * aj, nrm);
-            const double vn = dot(vrel, nrm);
-            const Vec3 vt = vrel - nrm * vn;
-            Vec3& h = hist[k];
-            keep_in_tangent_plane(h, nrm);
-            // R* = ri rj / (ri + rj), m* = mi mj / (mi + mj), with one division.
-            const double msum = mi + mass[j];
-            const double inv = 1.0 / (rsum * msum);
-            const double reff = ri * rad[j] * msum * inv;
-            const double meff = mi * mass[j] * rsum * inv;
-            Vec3 ft;
-            const double fn = pl.evaluate(reff, meff, overlap, vn, vt, dt, h, ft);
-            const Vec3 fpair = nrm * fn + ft;
-            const Vec3 tq = cross(nrm, ft);  // torque on i is -ai n x F_t, on j -aj n x F_t
-            f[i] += fpair;
-            t[i] -= tq * ai;
-            Vec3* fj = j < last ? f : fb;  // a later thread's pebble: into the buffer
-            Vec3* tj = j < last ? t : tb;
-            fj[j] -= fpair;
-            tj[j] -= tq * aj;
-          }
-        }
-        add_walls(i0, i1, false);
-        kick_done(i0, i1);
-      }
-    }
-    wall_force_buffer_[tid] = wall_sum;
+    if (vector_kernel)
+      vector_sweep<half_kicks, drift>(s, pairs, walls);
+    else
+      scalar_sweep<half_kicks, drift>(s);
+    wall_force_buffer_[s.tid] = s.wall_sum;
     if (threads > 1) {
       // The deferred pebbles: add what earlier threads contributed, in thread order
-      // (deterministic for a fixed thread count), and clear their buffers; then kick them.
+      // (deterministic for a fixed thread count); then kick them.
 #pragma omp barrier
-      for (std::size_t i = first; i < deferred_end; ++i)
-        for (int q = 0; q < tid; ++q)
-          if (i < foreign_end_[q]) {
-            f[i] += force_buffer_[q * n + i];
-            t[i] += torque_buffer_[q * n + i];
-            force_buffer_[q * n + i] = Vec3{};
-            torque_buffer_[q * n + i] = Vec3{};
-          }
+      add_deferred(s);
       if constexpr (half_kicks > 0)
-        vmax2 = std::max(vmax2, kick_pebbles<half_kicks, drift>(first, deferred_end));
+        s.vmax2 = std::max(s.vmax2, kick_pebbles<half_kicks, drift>(s.first, s.deferred_end));
     }
+    vmax2 = std::max(vmax2, s.vmax2);
+    too_many_partners = too_many_partners || s.too_many_partners;
   }
   if (too_many_partners)
     fail(
@@ -655,15 +664,16 @@ Energy DemSystem::energy() const {
   const auto& off = list_.offsets();
   const auto& nbr = list_.partners();
   const auto& hist = list_.history();
+  auto body = [&](std::size_t i) {
+    return ContactBody{P.position[i], P.velocity[i], P.angular_velocity[i], P.radius[i], P.mass[i]};
+  };
   for (std::size_t i = 0; i + 1 < off.size() && i < P.size(); ++i)
     for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
       const std::uint32_t j = nbr[k];
-      const double overlap = P.radius[i] + P.radius[j] - norm(P.position[i] - P.position[j]);
-      if (overlap <= 0.0) continue;
-      const double reff = P.radius[i] * P.radius[j] / (P.radius[i] + P.radius[j]);
-      e.elastic += pebble_law_.normal_energy(reff, overlap);
-      e.elastic += 0.5 * pebble_law_.tangential_stiffness_factor * std::sqrt(reff * overlap) *
-                   norm2(hist[k]);
+      if (!spheres_touch(P.position[i], P.radius[i], P.position[j], P.radius[j])) continue;
+      const ContactKinematics c = pair_geometry(body(i), body(j));
+      e.elastic += pebble_law_.normal_energy(c.effective_radius, c.overlap);
+      e.elastic += pebble_law_.tangential_energy(c.effective_radius, c.overlap, hist[k]);
     }
   for (std::size_t i = 0; i < P.size(); ++i)
     cavity_.for_each_contact(P.position[i], P.radius[i], [&](const geometry::WallContact& c) {
@@ -678,11 +688,14 @@ ContactStats DemSystem::contact_stats() const {
   s.coordination.assign(P.size(), 0);
   const auto& off = list_.offsets();
   const auto& nbr = list_.partners();
+  auto body = [&](std::size_t i) {
+    return ContactBody{P.position[i], P.velocity[i], P.angular_velocity[i], P.radius[i], P.mass[i]};
+  };
   for (std::size_t i = 0; i + 1 < off.size() && i < P.size(); ++i)
     for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
       const std::uint32_t j = nbr[k];
-      const double overlap = P.radius[i] + P.radius[j] - norm(P.position[i] - P.position[j]);
-      if (overlap <= 0.0) continue;
+      if (!spheres_touch(P.position[i], P.radius[i], P.position[j], P.radius[j])) continue;
+      const double overlap = pair_geometry(body(i), body(j)).overlap;
       ++s.pair_contacts;
       ++s.coordination[i];
       ++s.coordination[j];

@@ -118,10 +118,48 @@ class DemSystem {
   /// `moved`: whether some pebble moved past the list's skin (1), not (0), or unknown (-1);
   /// `initialised`: the caller already set force = gravity + external and torque = 0.
   void compute_forces(int moved = -1, bool initialised = false);
+  /// One thread's part of a sweep: its pebbles, where their forces go, what it found.
+  struct SweepThread {
+    int tid = 0;
+    std::size_t first = 0, last = 0;  ///< its pebbles
+    /// [first, deferred_end): partners of earlier threads' pebbles, complete only after those.
+    std::size_t deferred_end = 0;
+    Vec3 *f = nullptr, *t = nullptr;    ///< forces and torques of all pebbles (its own in place)
+    Vec3 *fb = nullptr, *tb = nullptr;  ///< its buffer for later threads' pebbles (last: none)
+    Vec3 wall_sum;                      ///< force of the walls on its pebbles
+    double vmax2 = 0.0;                 ///< largest v^2 of its kicks
+    bool too_many_partners = false;
+  };
+
   /// compute_forces, and per block of pebbles, as soon as the block's forces are complete, the
   /// kick of kick_pebbles (none when half_kicks = 0); returns the largest v^2 of the kicks.
   template <int half_kicks, bool drift>
   double sweep(int moved, bool initialised);
+  /// The serial start of a sweep (list, buffers, blocks); returns the thread count.
+  int prepare_sweep(int moved);
+  /// What the vector pair kernel reads, with law `pl` (alike pebbles: R* and m* precomputed).
+  PairInput pair_input(const ContactLaw& pl);
+  /// What the vector wall kernel reads, with law `wl`.
+  WallInput wall_input(const ContactLaw& wl) const;
+  /// The calling thread's SweepThread; sets its forces to the body forces unless `initialised`.
+  SweepThread begin_thread(int threads, bool initialised);
+  /// The thread's pebbles with the vector kernels, block by block, each kicked when complete.
+  template <int half_kicks, bool drift>
+  void vector_sweep(SweepThread& s, const PairInput& pairs, const WallInput& walls);
+  /// The thread's pebbles with the reference contact (dem/contact.hpp), block by block.
+  template <int half_kicks, bool drift>
+  void scalar_sweep(SweepThread& s);
+  /// Pebble i's listed pairs with the reference contact and `law`, added to both pebbles.
+  void scalar_pairs(SweepThread& s, std::size_t i, const ContactLaw& law);
+  /// The wall contacts of pebbles [i0, i1): found, evaluated (`walls`: by the vector kernel,
+  /// null: by the reference contact), added.
+  void add_walls(SweepThread& s, std::size_t i0, std::size_t i1, const WallInput* walls);
+  /// Kicks pebbles [i0, i1) but the deferred ones (as kick_pebbles), keeping the largest v^2.
+  template <int half_kicks, bool drift>
+  void kick_block(SweepThread& s, std::size_t i0, std::size_t i1);
+  /// Adds to the thread's deferred pebbles what earlier threads buffered for them, in thread
+  /// order, and clears those buffers.
+  void add_deferred(const SweepThread& s);
   /// `half_kicks` half kicks of the velocities of pebbles [first, last), then with `drift` the
   /// drift and the body forces; returns the largest v^2 of the drift (infinite on NaN).
   template <int half_kicks, bool drift>
@@ -136,7 +174,7 @@ class DemSystem {
   void find_foreign_ends(int threads);
   /// Appends pebble i's wall contacts to `hits` (and keeps its history slots).
   void find_wall_hits(std::size_t i, WallBlock& hits);
-  /// The scalar wall law: fills the results of `hits`.
+  /// The reference wall contact (dem/contact.hpp): fills the results of `hits`.
   void evaluate_wall_hits(WallBlock& hits) const;
   /// Adds the results of `hits` to the forces f, torques t and wall_sum, and stores their
   /// histories.
