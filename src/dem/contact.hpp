@@ -57,6 +57,18 @@ struct ContactResult {
   double normal_force = 0.0;  ///< F_n along n [N] (may be slightly negative, see docs/dem.md)
 };
 
+/// The effective radius and mass of a contact, R* = R_i R_j / (R_i + R_j) and
+/// m* = m_i m_j / (m_i + m_j), computed with one division.
+struct EffectiveBody {
+  double radius = 0.0;  ///< R* [m]
+  double mass = 0.0;    ///< m* [kg]
+};
+inline EffectiveBody effective_body(double ri, double mi, double rj, double mj) {
+  const double rsum = ri + rj, msum = mi + mj;
+  const double inv = 1.0 / (rsum * msum);
+  return {ri * rj * msum * inv, mi * mj * rsum * inv};
+}
+
 /// Whether two spheres overlap: |x_i - x_j|^2 < (R_i + R_j)^2 (the test of every pair loop).
 inline bool spheres_touch(const Vec3& xi, double ri, const Vec3& xj, double rj) {
   const double rsum = ri + rj;
@@ -85,11 +97,9 @@ inline ContactKinematics pair_geometry(const ContactBody& i, const ContactBody& 
   k.overlap = rsum - dist;
   k.arm_i = i.radius - 0.5 * k.overlap;
   k.arm_j = j.radius - 0.5 * k.overlap;
-  // R* = ri rj / (ri + rj), m* = mi mj / (mi + mj), with one division.
-  const double msum = i.mass + j.mass;
-  const double inv = 1.0 / (rsum * msum);
-  k.effective_radius = i.radius * j.radius * msum * inv;
-  k.effective_mass = i.mass * j.mass * rsum * inv;
+  const EffectiveBody e = effective_body(i.radius, i.mass, j.radius, j.mass);
+  k.effective_radius = e.radius;
+  k.effective_mass = e.mass;
   return k;
 }
 

@@ -279,13 +279,12 @@ PairInput DemSystem::pair_input(const ContactLaw& pl) {
   in.law = &pl, in.dt = settings_.time_step;
   in.force = P.force.data(), in.torque = P.torque.data();
   if (alike_) {
-    // The formulas of pair_geometry (dem/contact.hpp) with ri = rj and mi = mj: the same numbers.
-    const double r = P.radius[0], m = P.mass[0], rsum = r + r, msum = m + m;
-    const double inv = 1.0 / (rsum * msum);
+    // R* and m* of every pair, by the formula of the reference contact: the same numbers.
+    const EffectiveBody e = effective_body(P.radius[0], P.mass[0], P.radius[0], P.mass[0]);
     in.uniform = true;
-    in.uniform_radius = r;
-    in.uniform_effective_radius = r * r * msum * inv;
-    in.uniform_effective_mass = m * m * rsum * inv;
+    in.uniform_radius = P.radius[0];
+    in.uniform_effective_radius = e.radius;
+    in.uniform_effective_mass = e.mass;
   }
   return in;
 }

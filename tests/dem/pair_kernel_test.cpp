@@ -1,15 +1,24 @@
-// The AVX-512 pair kernel against the scalar pair loop: same trajectories, bit for bit (the kernel
-// repeats the scalar arithmetic operation for operation), for alike and polydisperse pebbles, on 1
-// and 2 threads, with collisions, sliding, wall contacts and list rebuilds.
+// The AVX-512 kernels against the reference contact (dem/contact.hpp): contact by contact, pairs
+// and walls, for every option of dem/contact_law.hpp; and whole trajectories against the scalar
+// loop, bit for bit (the kernel repeats the scalar arithmetic operation for operation), for alike
+// and polydisperse pebbles, on 1 and 2 threads, with collisions, sliding, wall contacts and list
+// rebuilds.
 #include "dem/pair_kernel.hpp"
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <memory>
 #include <random>
+#include <string>
+#include <tuple>
+#include <vector>
 
+#include "core/constants.hpp"
+#include "dem/contact.hpp"
 #include "dem/dem_system.hpp"
 #include "dem/insertion.hpp"
 #include "dem_test_support.hpp"
@@ -83,6 +92,293 @@ void compare_kernels(double radius_spread, int threads) {
 }
 
 }  // namespace
+
+namespace {
+
+constexpr double law_dt = 3e-5;
+
+/// A named contact-law choice.
+struct LawOption {
+  std::string name;
+  ContactSettings settings;
+};
+
+// Every combination of the options of dem/contact_law.hpp, taken from their registered names (so a
+// new option is covered once it has a name), with restitutions and friction coefficients that
+// give sticking and sliding contacts, undamped and frictionless ones.
+std::vector<LawOption> every_law_option() {
+  std::vector<LawOption> options;
+  for (const std::string& damping : damping_model_names())
+    for (const std::string& tangential : tangential_model_names())
+      for (const auto& [e, mu, ratio] :
+           {std::tuple{0.5, 0.2, 3.5}, std::tuple{0.1, 0.6, 2.0}, std::tuple{1.0, 0.0, 3.5}}) {
+        ContactSettings s;
+        s.damping = damping_model_from_name(damping);
+        s.tangential = tangential_model_from_name(tangential);
+        s.restitution = e;
+        s.friction = mu;
+        s.stiffness_ratio = ratio;
+        options.push_back({damping + "/" + tangential + " e=" + std::to_string(e) +
+                               " mu=" + std::to_string(mu) + " ratio=" + std::to_string(ratio),
+                           s});
+      }
+  return options;
+}
+
+// Bit for bit: the kernel is compiled with -ffp-contract=off and this file, for a target without
+// fused multiply-adds, cannot fuse either. A -march=native build may fuse the reference's
+// arithmetic; then both agree to 1e-9 of the vector's magnitude.
+bool same_bits(double a, double b, double scale) {
+#ifdef __FMA__
+  return std::abs(a - b) <= 1e-9 * scale;
+#else
+  (void)scale;
+  return std::memcmp(&a, &b, sizeof(double)) == 0;
+#endif
+}
+bool same_vec(const Vec3& a, const Vec3& b) {
+  const double scale = std::max(norm(a), norm(b));
+  return same_bits(a.x, b.x, scale) && same_bits(a.y, b.y, scale) && same_bits(a.z, b.z, scale);
+}
+
+/// Random pebbles (velocities, spins), a half list of partners and random histories: about half
+/// the listed pairs touch, with overlaps up to a radius.
+struct RandomPebbles {
+  std::vector<Vec3> x, v, w;
+  std::vector<double> r, m;
+  std::vector<std::uint32_t> offsets, partners;
+  std::vector<Vec3> history;  // per listed pair
+  std::vector<Vec3> slots;    // wall-contact histories, four per pebble
+
+  RandomPebbles(bool alike, std::uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0), unit(0.0, 1.0);
+    const std::size_t n = 48;
+    for (std::size_t i = 0; i < n; ++i) {
+      x.push_back(Vec3{unit(rng), unit(rng), unit(rng)} * 0.1);
+      v.push_back(Vec3{u(rng), u(rng), u(rng)});
+      w.push_back(Vec3{u(rng), u(rng), u(rng)} * 30.0);
+      r.push_back(alike ? 0.03 : 0.03 * (1.0 + 0.1 * u(rng)));
+      m.push_back(1857.0 * sphere_volume(r.back()));
+    }
+    // A displacement of random direction and a length from 10 nm to 3 cm; one in five zero.
+    auto random_history = [&]() {
+      if (unit(rng) < 0.2) return Vec3{};
+      const Vec3 d{u(rng), u(rng), u(rng)};
+      return d * (std::pow(10.0, -8.0 + 6.5 * unit(rng)) / norm(d));
+    };
+    offsets.push_back(0);
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < std::min(n, i + 14); ++j)
+        if (unit(rng) < 0.8) {
+          partners.push_back(static_cast<std::uint32_t>(j));
+          Vec3 h = random_history();
+          // Of the touching ones, one in four already in the tangent plane (no turn), one in
+          // four nearly so (normal part 1e-9 to 1e-7 of the length: around the turn threshold).
+          const double pick = unit(rng);
+          if (spheres_touch(x[i], r[i], x[j], r[j]) && pick < 0.5) {
+            const Vec3 nrm = (x[i] - x[j]) * (1.0 / norm(x[i] - x[j]));
+            const double length = norm(h);
+            h -= nrm * dot(h, nrm);
+            if (pick > 0.25) h += nrm * (length * std::pow(10.0, -9.0 + 2.0 * unit(rng)));
+          }
+          history.push_back(h);
+        }
+      offsets.push_back(static_cast<std::uint32_t>(partners.size()));
+    }
+    for (std::size_t s = 0; s < 4 * n; ++s) slots.push_back(random_history());
+  }
+  std::size_t size() const { return x.size(); }
+  ContactBody body(std::size_t i) const { return {x[i], v[i], w[i], r[i], m[i]}; }
+};
+
+/// Counts of the regimes a comparison went through.
+struct Regimes {
+  int contacts = 0, sliding = 0, sticking = 0, turned = 0;
+  void count(const ContactKinematics& k, const Vec3& before, const Vec3& after) {
+    ++contacts;
+    Vec3 h = before;
+    keep_in_tangent_plane(h, k.normal);
+    turned += h != before ? 1 : 0;
+    // Sticking leaves history + v_t dt; sliding scales it down to the Coulomb cap.
+    (after == h + k.tangential_velocity * law_dt ? sticking : sliding) += 1;
+  }
+  void expect_covered(const ContactSettings& s, const std::string& what) const {
+    EXPECT_GT(contacts, 300) << what;
+    EXPECT_GT(turned, 30) << what;
+    EXPECT_GT(sliding, 20) << what;
+    if (s.friction > 0.0) {
+      EXPECT_GT(sticking, 30) << what;
+    }
+  }
+};
+
+// A history that puts a contact at the edge of sliding: |k_t (xi + v_t dt)| = (1 + eps) mu F_n.
+Vec3 near_coulomb_limit(const ContactLaw& law, const ContactKinematics& k, double eps) {
+  Vec3 none, ft;
+  const double fn = law.evaluate(k.effective_radius, k.effective_mass, k.overlap, k.normal_speed,
+                                 k.tangential_velocity, law_dt, none, ft);
+  const double k_t = law.tangential_stiffness_factor * std::sqrt(k.effective_radius * k.overlap);
+  Vec3 tangent = cross(k.normal, Vec3{0.6, 0.0, 0.8});
+  tangent = tangent * (1.0 / norm(tangent));
+  return tangent * (law.friction * std::max(fn, 0.0) / k_t * (1.0 + eps)) -
+         k.tangential_velocity * law_dt;
+}
+
+// +-1e-12 to +-1e-6.
+double random_eps(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  return (unit(rng) < 0.5 ? -1.0 : 1.0) * std::pow(10.0, -12.0 + 6.0 * unit(rng));
+}
+
+// Every listed pair of `p` through evaluate_pair_block and accumulate_pairs, in blocks of pebbles
+// as DemSystem makes them; each touching pair against pair_contact, the sums against the
+// reference's sums in list order.
+void compare_pair_blocks(const RandomPebbles& p, bool alike, const ContactLaw& law,
+                         const LawOption& option, Regimes& regimes) {
+  const std::size_t n = p.size(), own_end = 30;  // pebbles from 30 on: another thread's
+  // One in five touching pairs starts at the edge of sliding.
+  std::vector<Vec3> start = p.history;
+  std::mt19937_64 rng(5);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t k = p.offsets[i]; k < p.offsets[i + 1]; k += 5) {
+      const std::uint32_t j = p.partners[k];
+      if (spheres_touch(p.x[i], p.r[i], p.x[j], p.r[j]))
+        start[k] = near_coulomb_limit(law, pair_kinematics(p.body(i), p.body(j)), random_eps(rng));
+    }
+  std::vector<Vec3> hist = start;
+  std::vector<Vec3> f(n), t(n), fb(n), tb(n), f_ref(n), t_ref(n), fb_ref(n), tb_ref(n);
+  PairInput in;
+  in.position = p.x.data(), in.velocity = p.v.data(), in.angular_velocity = p.w.data();
+  in.radius = p.r.data(), in.mass = p.m.data(), in.pebbles = n;
+  in.offsets = p.offsets.data(), in.partner = p.partners.data(), in.pairs = p.partners.size();
+  in.history = hist.data(), in.law = &law, in.dt = law_dt;
+  in.force = f.data(), in.torque = t.data();
+  if (alike) {
+    const EffectiveBody e = effective_body(p.r[0], p.m[0], p.r[0], p.m[0]);
+    in.uniform = true;
+    in.uniform_radius = p.r[0];
+    in.uniform_effective_radius = e.radius, in.uniform_effective_mass = e.mass;
+  }
+  auto block = std::make_unique<PairBlock>();
+  int differing = 0, lost = 0;
+  for (std::size_t i0 = 0; i0 < n; i0 += 12) {
+    const std::size_t i1 = std::min(n, i0 + 12);
+    evaluate_pair_block(in, i0, i1, *block);
+    std::uint32_t q = 0;
+    for (std::size_t i = i0; i < i1; ++i)
+      for (std::uint32_t k = p.offsets[i]; k < p.offsets[i + 1]; ++k) {
+        const std::uint32_t j = p.partners[k];
+        if (!spheres_touch(p.x[i], p.r[i], p.x[j], p.r[j])) {
+          lost += hist[k] == Vec3{} ? 0 : 1;
+          continue;
+        }
+        ASSERT_LT(q, block->touching) << option.name;
+        ASSERT_EQ(block->pair[q], k);
+        ASSERT_EQ(block->owner[q], i);
+        ASSERT_EQ(block->partner[q], j);
+        const ContactResult c = pair_contact(law, p.body(i), p.body(j), start[k], law_dt);
+        regimes.count(pair_kinematics(p.body(i), p.body(j)), start[k], c.history);
+        const double* torque_j = alike ? block->torque_i : block->torque_j;
+        auto at = [q](const double* a) { return Vec3{a[4 * q], a[4 * q + 1], a[4 * q + 2]}; };
+        // The block holds a n x F_t, minus the torques on the bodies.
+        differing += same_vec(at(block->force), c.force) ? 0 : 1;
+        differing += same_vec(at(block->torque_i), -c.torque_i) ? 0 : 1;
+        differing += same_vec(at(torque_j), -c.torque_j) ? 0 : 1;
+        differing += same_vec(at(block->history), c.history) ? 0 : 1;
+        f_ref[i] += c.force;
+        t_ref[i] += c.torque_i;
+        (j < own_end ? f_ref : fb_ref)[j] -= c.force;
+        (j < own_end ? t_ref : tb_ref)[j] += c.torque_j;
+        ++q;
+      }
+    EXPECT_EQ(q, block->touching) << option.name;
+    accumulate_pairs(*block, alike, f.data(), t.data(), own_end, fb.data(), tb.data(), hist.data());
+  }
+  EXPECT_EQ(differing, 0) << option.name;
+  EXPECT_EQ(lost, 0) << option.name << ": separated pairs keep no history";
+  int sums = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    sums += (same_vec(f[i], f_ref[i]) ? 0 : 1) + (same_vec(t[i], t_ref[i]) ? 0 : 1) +
+            (same_vec(fb[i], fb_ref[i]) ? 0 : 1) + (same_vec(tb[i], tb_ref[i]) ? 0 : 1);
+  EXPECT_EQ(sums, 0) << option.name;
+}
+
+// Wall contacts of random pebbles (normals of any direction, overlaps up to 2 mm, one in six
+// without a history slot) through evaluate_wall_block, each against wall_contact.
+void compare_wall_block(const RandomPebbles& p, bool alike, const ContactLaw& law,
+                        const LawOption& option, Regimes& regimes) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), unit(0.0, 1.0);
+  WallBlock hits;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::int32_t s = 0; s < 4; ++s)
+      if (unit(rng) < 0.6) {
+        const Vec3 d{u(rng), u(rng), u(rng)};
+        const std::int32_t slot = unit(rng) < 1.0 / 6.0 ? -1 : static_cast<std::int32_t>(4 * i) + s;
+        hits.add(i, slot, 2e-3 * unit(rng) + 1e-9, d * (1.0 / norm(d)));
+      }
+  // One in five with a slot starts at the edge of sliding.
+  std::vector<Vec3> slots = p.slots;
+  for (std::size_t q = 0; q < hits.size(); q += 5)
+    if (hits.slot[q] >= 0) {
+      const WallBody wall{{hits.nx[q], hits.ny[q], hits.nz[q]}, hits.overlap[q]};
+      slots[hits.slot[q]] =
+          near_coulomb_limit(law, wall_kinematics(p.body(hits.pebble[q]), wall), random_eps(rng));
+    }
+  WallInput in{p.v.data(), p.w.data(), p.r.data(), p.m.data(), slots.data(),
+               &law,       law_dt,     alike,      p.r[0],     p.m[0]};
+  evaluate_wall_block(in, hits);
+  ASSERT_EQ(hits.fx.size(), hits.size());
+  int differing = 0;
+  for (std::size_t q = 0; q < hits.size(); ++q) {
+    const WallBody wall{{hits.nx[q], hits.ny[q], hits.nz[q]}, hits.overlap[q]};
+    const Vec3 h = hits.slot[q] >= 0 ? slots[hits.slot[q]] : Vec3{};
+    const ContactBody pebble = p.body(hits.pebble[q]);
+    const ContactResult c = wall_contact(law, pebble, wall, h, law_dt);
+    regimes.count(wall_kinematics(pebble, wall), h, c.history);
+    differing += same_vec({hits.fx[q], hits.fy[q], hits.fz[q]}, c.force) ? 0 : 1;
+    differing += same_vec({hits.tx[q], hits.ty[q], hits.tz[q]}, -c.torque_i) ? 0 : 1;
+    differing += same_vec({hits.hx[q], hits.hy[q], hits.hz[q]}, c.history) ? 0 : 1;
+  }
+  EXPECT_EQ(differing, 0) << option.name;
+}
+
+void compare_with_reference(bool alike, bool walls) {
+  if (!vector_pair_kernel_available()) GTEST_SKIP() << "this CPU has no AVX-512 (F and VL)";
+  const Material pebble_material{1e9, 0.3}, wall_material{2e9, 0.25};
+  const std::vector<RandomPebbles> beds{{alike, 1}, {alike, 2}, {alike, 3}};
+  for (const LawOption& option : every_law_option()) {
+    const ContactLaw law =
+        ContactLaw::make(pebble_material, walls ? wall_material : pebble_material, option.settings);
+    Regimes regimes;
+    for (const RandomPebbles& p : beds) {
+      if (walls)
+        compare_wall_block(p, alike, law, option, regimes);
+      else
+        compare_pair_blocks(p, alike, law, option, regimes);
+    }
+    regimes.expect_covered(option.settings, option.name);
+  }
+}
+
+}  // namespace
+
+TEST(PairKernel, PairBlockMatchesTheReferenceContactForEveryLawOptionAlikePebbles) {
+  compare_with_reference(true, false);
+}
+
+TEST(PairKernel, PairBlockMatchesTheReferenceContactForEveryLawOptionPolydisperse) {
+  compare_with_reference(false, false);
+}
+
+TEST(PairKernel, WallBlockMatchesTheReferenceContactForEveryLawOptionAlikePebbles) {
+  compare_with_reference(true, true);
+}
+
+TEST(PairKernel, WallBlockMatchesTheReferenceContactForEveryLawOptionPolydisperse) {
+  compare_with_reference(false, true);
+}
 
 TEST(PairKernel, VectorPairLoopMatchesScalarForAlikePebbles) {
   compare_kernels(0.0, 1);
