@@ -398,52 +398,57 @@ void DemSystem::vector_sweep(SweepThread& s, const PairInput& pairs, const WallI
   }
 }
 
-void DemSystem::scalar_pairs(SweepThread& s, std::size_t i, const ContactLaw& law) {
+void DemSystem::scalar_pairs(SweepThread& s, std::size_t i0, std::size_t i1) {
   const auto& P = particles_;
   const Vec3 *x = P.position.data(), *v = P.velocity.data(), *w = P.angular_velocity.data();
   const double *rad = P.radius.data(), *mass = P.mass.data();
   const std::uint32_t* off = list_.offsets().data();
   const std::uint32_t* nbr = list_.partners().data();
   Vec3* hist = list_.history().data();
+  Vec3 *f = s.f, *t = s.t;
+  const std::size_t last = s.last;
   const double dt = settings_.time_step;
-  const ContactBody bi{x[i], v[i], w[i], rad[i], mass[i]};
-  // Pass 1, branch-free: which list partners touch i (about two in three in a dense bed).
-  std::uint32_t touching[max_partners];
-  std::uint32_t count = 0;
-  const std::uint32_t begin = off[i], end = off[i + 1];
-  for (std::uint32_t k = begin; k < end && count < max_partners; ++k) {
-    const std::uint32_t j = nbr[k];
-    touching[count] = k;
-    count += spheres_touch(bi.position, bi.radius, x[j], rad[j]) ? 1u : 0u;
-  }
-  if (end - begin > max_partners) s.too_many_partners = true;  // reported after the sweep
-  // Pass 2: the reference contact on the touching pairs only; the others lose their history.
-  std::uint32_t next_touching = 0;
-  for (std::uint32_t k = begin; k < end; ++k) {
-    if (next_touching >= count || touching[next_touching] != k) {
-      hist[k] = Vec3{};
-      continue;
+  const ContactLaw law = pebble_law_;  // a copy: constants that no store of the loop can alias
+  for (std::size_t i = i0; i < i1; ++i) {
+    const ContactBody bi{x[i], v[i], w[i], rad[i], mass[i]};
+    // Pass 1, branch-free: which list partners touch i (about two in three in a dense bed).
+    std::uint32_t touching[max_partners];
+    std::uint32_t count = 0;
+    const std::uint32_t begin = off[i], end = off[i + 1];
+    for (std::uint32_t k = begin; k < end && count < max_partners; ++k) {
+      const std::uint32_t j = nbr[k];
+      touching[count] = k;
+      count += spheres_touch(bi.position, bi.radius, x[j], rad[j]) ? 1u : 0u;
     }
-    ++next_touching;
-    const std::uint32_t j = nbr[k];
-    const ContactResult c = pair_contact(law, bi, {x[j], v[j], w[j], rad[j], mass[j]}, hist[k], dt);
-    hist[k] = c.history;
-    s.f[i] += c.force;
-    s.t[i] += c.torque_i;
-    Vec3* fj = j < s.last ? s.f : s.fb;  // a later thread's pebble: into the buffer
-    Vec3* tj = j < s.last ? s.t : s.tb;
-    fj[j] -= c.force;
-    tj[j] += c.torque_j;
+    if (end - begin > max_partners) s.too_many_partners = true;  // reported after the sweep
+    // Pass 2: the reference contact on the touching pairs only; the others lose their history.
+    std::uint32_t next_touching = 0;
+    for (std::uint32_t k = begin; k < end; ++k) {
+      if (next_touching >= count || touching[next_touching] != k) {
+        hist[k] = Vec3{};
+        continue;
+      }
+      ++next_touching;
+      const std::uint32_t j = nbr[k];
+      const ContactResult c =
+          pair_contact(law, bi, {x[j], v[j], w[j], rad[j], mass[j]}, hist[k], dt);
+      hist[k] = c.history;
+      f[i] += c.force;
+      t[i] += c.torque_i;
+      Vec3* fj = j < last ? f : s.fb;  // a later thread's pebble: into the buffer
+      Vec3* tj = j < last ? t : s.tb;
+      fj[j] -= c.force;
+      tj[j] += c.torque_j;
+    }
   }
 }
 
 template <int half_kicks, bool drift>
 void DemSystem::scalar_sweep(SweepThread& s) {
   constexpr std::size_t block_pebbles = 64;
-  const ContactLaw law = pebble_law_;  // a copy: constants no store of the loop can alias
   for (std::size_t i0 = s.first; i0 < s.last; i0 += block_pebbles) {
     const std::size_t i1 = std::min(s.last, i0 + block_pebbles);
-    for (std::size_t i = i0; i < i1; ++i) scalar_pairs(s, i, law);
+    scalar_pairs(s, i0, i1);
     add_walls(s, i0, i1, nullptr);
     kick_block<half_kicks, drift>(s, i0, i1);
   }

@@ -149,8 +149,8 @@ class DemSystem {
   /// The thread's pebbles with the reference contact (dem/contact.hpp), block by block.
   template <int half_kicks, bool drift>
   void scalar_sweep(SweepThread& s);
-  /// Pebble i's listed pairs with the reference contact and `law`, added to both pebbles.
-  void scalar_pairs(SweepThread& s, std::size_t i, const ContactLaw& law);
+  /// The listed pairs of pebbles [i0, i1) with the reference contact, added to both pebbles.
+  void scalar_pairs(SweepThread& s, std::size_t i0, std::size_t i1);
   /// The wall contacts of pebbles [i0, i1): found, evaluated (`walls`: by the vector kernel,
   /// null: by the reference contact), added.
   void add_walls(SweepThread& s, std::size_t i0, std::size_t i1, const WallInput* walls);
