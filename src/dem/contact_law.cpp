@@ -9,23 +9,30 @@
 
 namespace pebsim::dem {
 
+const NamedChoices<DampingModel>& damping_models() {
+  static const NamedChoices<DampingModel> c{
+      "damping model",
+      {{DampingModel::restitution, "restitution"}, {DampingModel::liggghts, "liggghts"}}};
+  return c;
+}
+const NamedChoices<TangentialModel>& tangential_models() {
+  static const NamedChoices<TangentialModel> c{
+      "tangential model",
+      {{TangentialModel::stiffness_ratio, "stiffness_ratio"},
+       {TangentialModel::mindlin, "mindlin"}}};
+  return c;
+}
 const std::vector<std::string>& damping_model_names() {
-  static const std::vector<std::string> names{"restitution", "liggghts"};
-  return names;
+  return damping_models().names();
 }
 const std::vector<std::string>& tangential_model_names() {
-  static const std::vector<std::string> names{"stiffness_ratio", "mindlin"};
-  return names;
+  return tangential_models().names();
 }
 DampingModel damping_model_from_name(const std::string& name) {
-  if (name == "restitution") return DampingModel::restitution;
-  if (name == "liggghts") return DampingModel::liggghts;
-  fail("unknown damping model '{}'; valid: restitution, liggghts", name);
+  return damping_models().from_name(name);
 }
 TangentialModel tangential_model_from_name(const std::string& name) {
-  if (name == "stiffness_ratio") return TangentialModel::stiffness_ratio;
-  if (name == "mindlin") return TangentialModel::mindlin;
-  fail("unknown tangential model '{}'; valid: stiffness_ratio, mindlin", name);
+  return tangential_models().from_name(name);
 }
 
 double hertz_restitution(double c) {

@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "core/named_choices.hpp"
 #include "core/vec3.hpp"
 
 namespace pebsim::dem {
@@ -35,6 +36,9 @@ struct ContactSettings {
   double stiffness_ratio = 3.5;  ///< k_n / k_t for TangentialModel::stiffness_ratio
 };
 
+/// The registry of the contact-law choices (core/named_choices.hpp), and its names.
+const NamedChoices<DampingModel>& damping_models();
+const NamedChoices<TangentialModel>& tangential_models();
 /// Valid names, for case-file parsing and error messages.
 const std::vector<std::string>& damping_model_names();
 const std::vector<std::string>& tangential_model_names();

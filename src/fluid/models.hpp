@@ -1,10 +1,12 @@
 #pragma once
-/// The one visible registry of the fluid module's selectable models: each enum value has a name
-/// used in case files; `*_from_name` fails listing the valid names.
+/// The one visible registry of the fluid module's selectable models (core/named_choices.hpp):
+/// each enum value has the name used in case files; an unknown name fails listing the valid ones.
 #include <array>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "core/named_choices.hpp"
 
 namespace pebsim::fluid {
 
@@ -19,40 +21,75 @@ enum class AxialPowerShape { cosine, uniform };
 /// with (1-eps) k_eff as the paper's Eq. 9 prints.
 enum class SolidConduction { bed, paper };
 
-/// Names, in enum order.
-inline std::vector<std::string> drag_law_names() {
-  return {"ergun", "kta"};
+/// The registry: every choice with its case-file name, in enum order.
+inline const NamedChoices<DragLaw>& drag_laws() {
+  static const NamedChoices<DragLaw> c{"drag law",
+                                       {{DragLaw::ergun, "ergun"}, {DragLaw::kta, "kta"}}};
+  return c;
 }
-inline std::vector<std::string> nusselt_law_names() {
-  return {"wakao", "kta"};
+inline const NamedChoices<NusseltLaw>& nusselt_laws() {
+  static const NamedChoices<NusseltLaw> c{"Nusselt correlation",
+                                          {{NusseltLaw::wakao, "wakao"}, {NusseltLaw::kta, "kta"}}};
+  return c;
 }
-inline std::vector<std::string> bed_conductivity_law_names() {
-  return {"zehner-schlunder-bauer", "constant"};
+inline const NamedChoices<BedConductivityLaw>& bed_conductivity_laws() {
+  static const NamedChoices<BedConductivityLaw> c{
+      "bed conductivity model",
+      {{BedConductivityLaw::zehner_schlunder_bauer, "zehner-schlunder-bauer"},
+       {BedConductivityLaw::constant, "constant"}}};
+  return c;
 }
-inline std::vector<std::string> coolant_law_names() {
-  return {"paper", "flibe"};
+inline const NamedChoices<CoolantLaw>& coolant_laws() {
+  static const NamedChoices<CoolantLaw> c{
+      "coolant model", {{CoolantLaw::paper, "paper"}, {CoolantLaw::flibe, "flibe"}}};
+  return c;
 }
-inline std::vector<std::string> pebble_law_names() {
-  return {"paper", "graphite"};
+inline const NamedChoices<PebbleLaw>& pebble_laws() {
+  static const NamedChoices<PebbleLaw> c{
+      "pebble model", {{PebbleLaw::paper, "paper"}, {PebbleLaw::graphite, "graphite"}}};
+  return c;
 }
-inline std::vector<std::string> convection_scheme_names() {
-  return {"upwind", "tvd"};
+inline const NamedChoices<ConvectionScheme>& convection_schemes() {
+  static const NamedChoices<ConvectionScheme> c{
+      "convection scheme", {{ConvectionScheme::upwind, "upwind"}, {ConvectionScheme::tvd, "tvd"}}};
+  return c;
 }
-inline std::vector<std::string> axial_power_shape_names() {
-  return {"cosine", "uniform"};
+inline const NamedChoices<AxialPowerShape>& axial_power_shapes() {
+  static const NamedChoices<AxialPowerShape> c{
+      "axial power shape",
+      {{AxialPowerShape::cosine, "cosine"}, {AxialPowerShape::uniform, "uniform"}}};
+  return c;
 }
-inline std::vector<std::string> solid_conduction_names() {
-  return {"bed", "paper"};
+inline const NamedChoices<SolidConduction>& solid_conductions() {
+  static const NamedChoices<SolidConduction> c{
+      "solid conduction", {{SolidConduction::bed, "bed"}, {SolidConduction::paper, "paper"}}};
+  return c;
 }
 
-/// Index of `name` in `names`; throws pebsim::Error listing the valid names when absent.
-int model_index(std::string_view what, std::string_view name,
-                const std::vector<std::string>& names);
-
-template <typename Enum>
-Enum model_from_name(std::string_view what, std::string_view name,
-                     const std::vector<std::string>& names) {
-  return static_cast<Enum>(model_index(what, name, names));
+/// Names, in enum order (the registry's).
+inline const std::vector<std::string>& drag_law_names() {
+  return drag_laws().names();
+}
+inline const std::vector<std::string>& nusselt_law_names() {
+  return nusselt_laws().names();
+}
+inline const std::vector<std::string>& bed_conductivity_law_names() {
+  return bed_conductivity_laws().names();
+}
+inline const std::vector<std::string>& coolant_law_names() {
+  return coolant_laws().names();
+}
+inline const std::vector<std::string>& pebble_law_names() {
+  return pebble_laws().names();
+}
+inline const std::vector<std::string>& convection_scheme_names() {
+  return convection_schemes().names();
+}
+inline const std::vector<std::string>& axial_power_shape_names() {
+  return axial_power_shapes().names();
+}
+inline const std::vector<std::string>& solid_conduction_names() {
+  return solid_conductions().names();
 }
 
 }  // namespace pebsim::fluid

@@ -16,6 +16,8 @@
 #include <string_view>
 #include <vector>
 
+#include "core/named_choices.hpp"
+
 namespace pebsim::io {
 
 /// Allowed interval of a number; the text used in error messages is derived from it.
@@ -59,6 +61,12 @@ class Table {
   /// A string that must be one of `allowed` (the error lists them).
   std::string choice(std::string_view key, std::string fallback,
                      const std::vector<std::string>& allowed) const;
+  /// A registered choice (core/named_choices.hpp); `fallback` is the setting's default, written
+  /// once in its settings struct.
+  template <typename Enum>
+  Enum choice(std::string_view key, const NamedChoices<Enum>& choices, Enum fallback) const {
+    return choices.from_name(choice(key, choices.name(fallback), choices.names()));
+  }
   /// An array of numbers.
   std::vector<double> numbers(std::string_view key, std::vector<double> fallback,
                               Range range = Range::any()) const;

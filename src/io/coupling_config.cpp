@@ -16,7 +16,7 @@ CouplingConfig read_coupling_config(const Table& root) {
                ? coupling::CouplingSettings::Mode::transient
                : coupling::CouplingSettings::Mode::steady;
   s.exchange_interval =
-      t.integer("exchange_interval", 1000, Range::closed(1, bounds::max_int_count));
+      t.integer("exchange_interval", s.exchange_interval, Range::closed(1, bounds::max_int_count));
   s.min_porosity = t.number("min_porosity", 0.2, Range::open(0.0, 1.0));
   s.max_porosity = t.number("max_porosity", 0.99, Range{0.0, 1.0, false, true});
   if (s.max_porosity <= s.min_porosity)

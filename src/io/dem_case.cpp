@@ -13,13 +13,8 @@ namespace pebsim::io {
 namespace {
 dem::ContactSettings read_contact(const Table& t, const dem::ContactSettings& fallback) {
   dem::ContactSettings c;
-  c.damping = dem::damping_model_from_name(t.choice(
-      "damping", fallback.damping == dem::DampingModel::liggghts ? "liggghts" : "restitution",
-      dem::damping_model_names()));
-  c.tangential = dem::tangential_model_from_name(
-      t.choice("tangential",
-               fallback.tangential == dem::TangentialModel::mindlin ? "mindlin" : "stiffness_ratio",
-               dem::tangential_model_names()));
+  c.damping = t.choice("damping", dem::damping_models(), fallback.damping);
+  c.tangential = t.choice("tangential", dem::tangential_models(), fallback.tangential);
   c.restitution = t.number("restitution", fallback.restitution, Range{0.0, 1.0, false, true});
   c.friction = t.number("friction", fallback.friction, Range::non_negative());
   c.stiffness_ratio = t.number("stiffness_ratio", fallback.stiffness_ratio, Range::positive());
@@ -179,7 +174,7 @@ DemCase read_dem_case(const CaseFile& file) {
   c.output.log_interval = o.integer("log_interval", 1000, Range::closed(1, bounds::max_int_count));
   c.output.figures = o.boolean("figures", true);
   c.output.porosity_bin = o.number("porosity_bin", 0.005, Range::positive());
-  c.output.vtk_format = vtk_format_from_name(o.choice("vtk_format", "binary", vtk_format_names()));
+  c.output.vtk_format = o.choice("vtk_format", vtk_formats(), c.output.vtk_format);
   {
     const double r_wall = c.cavity.side().r_max();
     const double bins = r_wall / c.output.porosity_bin;
@@ -236,11 +231,11 @@ DemCase read_dem_case(const CaseFile& file) {
 namespace pebsim::io {
 
 namespace {
-const char* damping_name(dem::DampingModel m) {
-  return m == dem::DampingModel::liggghts ? "liggghts" : "restitution";
+const std::string& damping_name(dem::DampingModel m) {
+  return dem::damping_models().name(m);
 }
-const char* tangential_name(dem::TangentialModel m) {
-  return m == dem::TangentialModel::mindlin ? "mindlin" : "stiffness_ratio";
+const std::string& tangential_name(dem::TangentialModel m) {
+  return dem::tangential_models().name(m);
 }
 std::string contact_toml(const char* table, const dem::ContactSettings& s) {
   return fmt::format(

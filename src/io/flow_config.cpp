@@ -11,16 +11,6 @@
 
 namespace pebsim::io {
 
-namespace {
-
-template <typename Enum>
-Enum choose(const Table& t, std::string_view key, const std::string& fallback,
-            const std::vector<std::string>& names) {
-  return static_cast<Enum>(fluid::model_index(key, t.choice(key, fallback, names), names));
-}
-
-}  // namespace
-
 fluid::GridSpec read_grid_spec(const Table& root, const geometry::Cavity& cavity) {
   const Table g = root.table("fluid").table("grid");
   fluid::GridSpec spec;
@@ -68,10 +58,11 @@ fluid::FluidSettings read_fluid_settings(const Table& root) {
   } else {
     f.required_number("mass_flow_rate", Range::positive());
   }
-  s.flow.inlet_temperature = f.number("inlet_temperature", 773.0, Range::positive());
+  s.flow.inlet_temperature =
+      f.number("inlet_temperature", s.flow.inlet_temperature, Range::positive());
   s.flow.outlet_pressure = f.number("outlet_pressure", 0.0);
   s.flow.gravity = f.number("gravity", 9.81, Range::closed(0.0, bounds::gravity_component.max));
-  s.flow.drag = choose<fluid::DragLaw>(f, "drag", "ergun", fluid::drag_law_names());
+  s.flow.drag = f.choice("drag", fluid::drag_laws(), s.flow.drag);
   s.flow.inertia = f.boolean("inertia", false);
   s.flow.effective_viscosity = f.number("effective_viscosity", 0.0, Range::non_negative());
   s.pebble.diameter =
@@ -87,15 +78,14 @@ fluid::FluidSettings read_fluid_settings(const Table& root) {
 
   const Table h = root.table("heat");
   s.heat.enabled = h.boolean("enabled", true);
-  s.heat.nusselt = choose<fluid::NusseltLaw>(h, "nusselt", "wakao", fluid::nusselt_law_names());
-  s.heat.bed_conductivity = choose<fluid::BedConductivityLaw>(
-      h, "bed_conductivity", "zehner-schlunder-bauer", fluid::bed_conductivity_law_names());
+  s.heat.nusselt = h.choice("nusselt", fluid::nusselt_laws(), s.heat.nusselt);
+  s.heat.bed_conductivity =
+      h.choice("bed_conductivity", fluid::bed_conductivity_laws(), s.heat.bed_conductivity);
   s.heat.constant_bed_conductivity = h.number("conductivity", 5.9, Range::positive());
   s.heat.zehner_schlunder.emissivity = h.number("emissivity", 0.8, Range{0.0, 1.0, false, true});
   s.heat.solid_conduction =
-      choose<fluid::SolidConduction>(h, "solid_conduction", "bed", fluid::solid_conduction_names());
-  s.heat.scheme =
-      choose<fluid::ConvectionScheme>(h, "scheme", "tvd", fluid::convection_scheme_names());
+      h.choice("solid_conduction", fluid::solid_conductions(), s.heat.solid_conduction);
+  s.heat.scheme = h.choice("scheme", fluid::convection_schemes(), s.heat.scheme);
   s.heat.wall_heat_loss = h.boolean("wall_heat_loss", true);
   s.heat.reflector_thickness = h.number("reflector_thickness", 1.0, Range::non_negative());
   s.heat.reflector_conductivity = h.number("reflector_conductivity", 30.0, Range::positive());
@@ -103,13 +93,11 @@ fluid::FluidSettings read_fluid_settings(const Table& root) {
 
   const Table p = root.table("power");
   s.power.total_power = p.number("total", 20.0e6, Range::non_negative());
-  s.power.shape =
-      choose<fluid::AxialPowerShape>(p, "axial_shape", "cosine", fluid::axial_power_shape_names());
+  s.power.shape = p.choice("axial_shape", fluid::axial_power_shapes(), s.power.shape);
   s.power.extrapolation_length = p.number("extrapolation_length", 0.25, Range::non_negative());
 
   const Table pr = root.table("properties");
-  s.coolant.law =
-      choose<fluid::CoolantLaw>(pr, "coolant_model", "paper", fluid::coolant_law_names());
+  s.coolant.law = pr.choice("coolant_model", fluid::coolant_laws(), s.coolant.law);
   const Table c = pr.table("coolant");
   s.coolant.constants.density = c.number("density", 1950.0, bounds::density);
   s.coolant.constants.viscosity = c.number("viscosity", 0.01, Range::positive());
@@ -122,7 +110,7 @@ fluid::FluidSettings read_fluid_settings(const Table& root) {
             k,
             "is ignored with [properties] coolant_model = \"flibe\" (FLiBe(T) is used); remove "
             "it or choose coolant_model = \"paper\"");
-  s.pebble.law = choose<fluid::PebbleLaw>(pr, "pebble_model", "paper", fluid::pebble_law_names());
+  s.pebble.law = pr.choice("pebble_model", fluid::pebble_laws(), s.pebble.law);
   const Table b = pr.table("pebble");
   s.pebble.density = b.number("density", 1857.0, bounds::density);
   if (s.pebble.law == fluid::PebbleLaw::graphite && b.has("specific_heat"))
@@ -174,7 +162,7 @@ FlowCase read_flow_case(const Table& root) {
       o.fail_key("profile_heights", fmt::format("every height must lie in the cavity, [{}, {}] m",
                                                 fc.cavity.z_bottom(), fc.cavity.z_top()));
   fc.output.vtk = o.boolean("vtk", true);
-  fc.output.vtk_format = vtk_format_from_name(o.choice("vtk_format", "binary", vtk_format_names()));
+  fc.output.vtk_format = o.choice("vtk_format", vtk_formats(), fc.output.vtk_format);
   fc.output.figures = o.boolean("figures", true);
   return fc;
 }

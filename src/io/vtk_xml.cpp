@@ -13,20 +13,22 @@
 
 namespace pebsim::io {
 
+const NamedChoices<VtkFormat>& vtk_formats() {
+  static const NamedChoices<VtkFormat> c{
+      "VTK format", {{VtkFormat::binary, "binary"}, {VtkFormat::ascii, "ascii"}}};
+  return c;
+}
+
 const std::vector<std::string>& vtk_format_names() {
-  static const std::vector<std::string> names{"binary", "ascii"};
-  return names;
+  return vtk_formats().names();
 }
 
 std::string_view vtk_format_name(VtkFormat format) {
-  return vtk_format_names()[static_cast<std::size_t>(format)];
+  return vtk_formats().name(format);
 }
 
 VtkFormat vtk_format_from_name(std::string_view name) {
-  const auto& names = vtk_format_names();
-  for (std::size_t k = 0; k < names.size(); ++k)
-    if (names[k] == name) return static_cast<VtkFormat>(k);
-  fail("unknown VTK format '{}'; valid: {}", name, fmt::join(names, ", "));
+  return vtk_formats().from_name(name);
 }
 
 namespace {

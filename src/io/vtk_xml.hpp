@@ -8,12 +8,16 @@
 #include <string_view>
 #include <vector>
 
+#include "core/named_choices.hpp"
+
 namespace pebsim::io {
 
 /// How a VTK XML file stores its arrays: `binary` (appended raw, zlib-compressed) or `ascii`.
 enum class VtkFormat { binary, ascii };
 
 /// The case-file names of the formats (`[output] vtk_format`), in the order of the enum.
+/// The registry of VTK formats (core/named_choices.hpp), and its names.
+const NamedChoices<VtkFormat>& vtk_formats();
 const std::vector<std::string>& vtk_format_names();
 /// The case-file name of a format.
 std::string_view vtk_format_name(VtkFormat format);

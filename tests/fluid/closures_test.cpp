@@ -67,9 +67,10 @@ TEST(Closures, FlibeProperties) {
 }
 
 TEST(Models, UnknownNameListsValidOnes) {
-  EXPECT_EQ(model_from_name<DragLaw>("drag", "kta", drag_law_names()), DragLaw::kta);
+  EXPECT_EQ(drag_laws().from_name("kta"), DragLaw::kta);
+  EXPECT_EQ(drag_laws().name(DragLaw::ergun), "ergun");
   try {
-    model_from_name<DragLaw>("drag", "stokes", drag_law_names());
+    drag_laws().from_name("stokes");
     FAIL();
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("ergun, kta"), std::string::npos) << e.what();
@@ -91,6 +92,5 @@ TEST(Closures, GraphiteSpecificHeatMatchesJanaf) {
   EXPECT_EQ(paper.specific_heat_at(1000.0), 1800.0);
   EXPECT_NEAR(graphite.specific_heat_at(1000.0), 1759.2, 0.1);
   EXPECT_EQ(graphite.conductivity_at(1000.0), paper.conductivity);
-  EXPECT_EQ(model_from_name<PebbleLaw>("pebble", "graphite", pebble_law_names()),
-            PebbleLaw::graphite);
+  EXPECT_EQ(pebble_laws().from_name("graphite"), PebbleLaw::graphite);
 }
