@@ -85,14 +85,6 @@ TEST(DemSystem, PebbleOutsideTheWallIsAnError) {
   }
 }
 
-TEST(DemSystem, SameThreadCountGivesIdenticalRuns) {
-  DemSystem a = small_bed(), b = small_bed();
-  a.run(800);
-  b.run(800);
-  for (std::size_t i = 0; i < a.particles().size(); ++i)
-    ASSERT_TRUE(same_bits(a.particles().velocity[i].x, b.particles().velocity[i].x));
-}
-
 namespace {
 // 2,500 pebbles (above the parallel threshold) thrown about at up to 1 m/s in a cylinder, falling
 // onto the floor: fast motion, many list rebuilds.
@@ -106,6 +98,22 @@ DemSystem falling_bed() {
   return sys;
 }
 }  // namespace
+
+TEST(DemSystem, SameThreadCountGivesIdenticalRuns) {
+  // Two threads on a bed above the parallel threshold (a smaller one would run serially), with
+  // pairs across the thread split: two runs agree bit for bit.
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(2);
+  DemSystem a = falling_bed(), b = falling_bed();
+  ASSERT_GE(a.particles().size(), parallel_threshold);
+  a.run(800);
+  b.run(800);
+  omp_set_num_threads(saved);
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    ASSERT_TRUE(same_bits(a.particles().velocity[i].x, b.particles().velocity[i].x)) << i;
+    ASSERT_TRUE(same_bits(a.particles().position[i].z, b.particles().position[i].z)) << i;
+  }
+}
 
 TEST(DemSystem, NeighbourListIsValidAfterEveryStep) {
   // The drift bounds the displacements by the largest speed and checks them only near the skin:
