@@ -74,17 +74,10 @@ void check_size(const DemCase& c, const Table& pebbles) {
 }
 }  // namespace
 
-DemCase read_dem_case(const CaseFile& file) {
-  const Table root = file.root();
-  DemCase c;
-  c.path = file.path();
-  const Table info = root.table("case");
-  c.name = info.string("name", "pebsim case");
-  c.description = info.string("description", "");
-  c.cavity = read_cavity(root);
+namespace {
 
-  const Table pebbles = root.table("pebbles");
-  const bool from_file = root.table("dem").table("insertion").string("method", "random") == "file";
+/// [pebbles] and the materials of [pebbles] and [walls].
+void read_pebbles(const Table& root, const Table& pebbles, bool from_file, DemCase& c) {
   c.pebble_count = from_file ? pebbles.integer("count", 0, Range::non_negative())
                              : pebbles.required_integer("count", Range::at_least(1));
   c.pebble.radius = pebbles.number("radius", 0.03, bounds::pebble_radius);
@@ -92,8 +85,10 @@ DemCase read_dem_case(const CaseFile& file) {
   c.pebble.density = pebbles.number("density", 1857.0, bounds::density);
   c.dem.pebble_material = read_material(pebbles, dem::Material{});
   c.dem.wall_material = read_material(root.table("walls"), c.dem.pebble_material);
+}
 
-  const Table d = root.table("dem");
+/// [dem]: gravity, skin, sort interval, the time step against the Rayleigh limit, the contacts.
+void read_dem(const Table& d, DemCase& c) {
   const auto g = d.numbers("gravity", {0.0, 0.0, -standard_gravity}, bounds::gravity_component);
   if (g.size() != 3) d.fail_key("gravity", "must have 3 components [gx, gy, gz] in m/s^2");
   c.dem.gravity = {g[0], g[1], g[2]};
@@ -113,8 +108,10 @@ DemCase read_dem_case(const CaseFile& file) {
                                         dem::default_time_step_fraction * rayleigh));
   c.dem.pebble_contact = read_contact(d.table("contact"), dem::ContactSettings{});
   c.dem.wall_contact = read_contact(d.table("wall_contact"), c.dem.pebble_contact);
+}
 
-  const Table ins = d.table("insertion");
+/// [dem.insertion] (with the pebbles of a file insertion).
+void read_insertion(const Table& ins, const Table& pebbles, bool from_file, DemCase& c) {
   c.insertion.method = ins.choice("method", "random", {"random", "lattice", "file"});
   if (from_file) {
     c.insertion.file = ins.existing_file("file");
@@ -139,8 +136,10 @@ DemCase read_dem_case(const CaseFile& file) {
   c.insertion.region.max_speed = ins.number("initial_speed", 0.0, bounds::initial_speed);
   c.insertion.seed = static_cast<std::uint64_t>(ins.integer("seed", 12345, Range::non_negative()));
   c.insertion.batch_interval = ins.number("batch_interval", 0.2, bounds::duration);
+}
 
-  const Table s = d.table("settle");
+/// [dem.settle], and the number of DEM steps it asks for.
+void read_settle(const Table& d, const Table& s, DemCase& c) {
   c.settle.kinetic_energy_per_pebble =
       s.number("kinetic_energy_per_pebble", 1e-6, Range::positive());
   c.settle.check_interval =
@@ -157,12 +156,10 @@ DemCase read_dem_case(const CaseFile& file) {
                            "[dem.settle] max_time",
                            c.settle.max_time, c.dem.time_step, steps, bounds::max_dem_steps));
   }
+}
 
-  const Table b = root.table("buoyancy");
-  c.buoyancy.enabled = b.boolean("enabled", false);
-  c.buoyancy.fluid_density = b.number("fluid_density", 1950.0, bounds::density);
-
-  const Table o = root.table("output");
+/// [output] (after [dem.settle]: the frame count depends on max_time).
+void read_output(const Table& o, DemCase& c) {
   c.output.vtk_interval = o.number("vtk_interval", 0.0, Range::non_negative());
   if (c.output.vtk_interval > 0.0 &&
       c.settle.max_time / c.output.vtk_interval > bounds::max_vtk_frames)
@@ -204,7 +201,10 @@ DemCase read_dem_case(const CaseFile& file) {
                    fmt::format("every height must lie inside the cavity ({}, {}) m",
                                c.cavity.z_bottom(), c.cavity.z_top()));
   }
+}
 
+/// The pebbles fit the cavity: wide enough everywhere, enough volume for the bed.
+void check_fit(const CaseFile& file, const Table& pebbles, const DemCase& c) {
   // The wall model treats each pebble-wall contact as one point: the cavity must be at least a
   // pebble diameter wide in radius everywhere, or a pebble could touch opposite walls at once.
   const double r_largest = c.pebble.radius * (1.0 + c.pebble.radius_spread);
@@ -222,6 +222,30 @@ DemCase read_dem_case(const CaseFile& file) {
                      fmt::format("{} pebbles need at least {:.3f} m^3 of bed (packing 0.64) "
                                  "but the cavity holds {:.3f} m^3; use fewer pebbles",
                                  c.pebble_count, solid / 0.64, cavity_volume));
+}
+
+}  // namespace
+
+DemCase read_dem_case(const CaseFile& file) {
+  const Table root = file.root();
+  DemCase c;
+  c.path = file.path();
+  const Table info = root.table("case");
+  c.name = info.string("name", "pebsim case");
+  c.description = info.string("description", "");
+  c.cavity = read_cavity(root);
+  const Table pebbles = root.table("pebbles"), d = root.table("dem");
+  const bool from_file = d.table("insertion").string("method", "random") == "file";
+  read_pebbles(root, pebbles, from_file, c);
+  read_dem(d, c);
+  read_insertion(d.table("insertion"), pebbles, from_file, c);
+  read_settle(d, d.table("settle"), c);
+  const Table b = root.table("buoyancy");
+  c.buoyancy.enabled = b.boolean("enabled", false);
+  c.buoyancy.fluid_density = b.number("fluid_density", 1950.0, bounds::density);
+
+  read_output(root.table("output"), c);
+  check_fit(file, pebbles, c);
   check_size(c, pebbles);
   return c;
 }
