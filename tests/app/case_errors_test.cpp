@@ -9,22 +9,15 @@
 #include <iterator>
 #include <string>
 
+#include "../support/run_command.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
-struct Result {
-  int exit_code;
-  std::string output;
-};
+using Result = pebsim::testing::CommandResult;
 
 Result run(const std::string& args) {
-  const std::string cmd = std::string(PEBSIM_BINARY) + " " + args + " 2>&1";
-  std::FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 512> buf{};
-  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WEXITSTATUS(status), out};
+  return pebsim::testing::run_command(std::string(PEBSIM_BINARY) + " " + args);
 }
 
 const char* valid_case = R"(

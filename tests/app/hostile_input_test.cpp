@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "../support/run_command.hpp"
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -164,21 +166,11 @@ class Hostile : public ::testing::Test {
   std::string long_;
 };
 
-struct Result {
-  int exit_code;
-  std::string output;
-};
+using Result = pebsim::testing::CommandResult;
 
 Result run(const std::string& args) {
-  const std::string cmd =
-      "timeout -k 2 20 " + std::string(PEBSIM_BINARY) + " " + args + " 2>&1 </dev/null";
-  std::FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 512> buf{};
-  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pipe ? pclose(pipe) : -1;
-  if (WIFSIGNALED(status)) return {128 + WTERMSIG(status), out};
-  return {WEXITSTATUS(status), out};
+  return pebsim::testing::run_command("timeout -k 2 20 " + std::string(PEBSIM_BINARY) + " " + args +
+                                      " </dev/null");
 }
 
 int count_lines(const std::string& s) {

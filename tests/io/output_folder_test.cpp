@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "../support/run_command.hpp"
 #include "core/error.hpp"
 
 namespace fs = std::filesystem;
@@ -43,21 +44,12 @@ std::string read(const fs::path& p) {
   return s.str();
 }
 
-struct Result {
-  int exit_code;
-  std::string output;
-};
+using Result = pebsim::testing::CommandResult;
 
 /// Runs the pebsim binary in `cwd` with `args`.
 Result run_pebsim(const fs::path& cwd, const std::string& args) {
-  const std::string cmd =
-      "cd '" + cwd.string() + "' && " + std::string(PEBSIM_BINARY) + " " + args + " 2>&1";
-  std::FILE* pipe = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 512> buf{};
-  while (pipe && std::fgets(buf.data(), buf.size(), pipe)) out += buf.data();
-  const int status = pipe ? pclose(pipe) : -1;
-  return {WEXITSTATUS(status), out};
+  return pebsim::testing::run_command("cd '" + cwd.string() + "' && " + std::string(PEBSIM_BINARY) +
+                                      " " + args);
 }
 
 /// The user's files: one beside the output folder, one inside it, one in a subfolder of it, and
