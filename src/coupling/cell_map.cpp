@@ -123,13 +123,25 @@ std::vector<double> cell_power(const CellMap& m, std::span<const double> pebble_
     fail("cell_power: {} pebble powers for {} mapped pebbles", pebble_power.size(), n);
   std::vector<double> q(m.solid_volume.size(), 0.0);
   for (std::size_t i = 0; i < n; ++i) {
+    if (pebble_power[i] == 0.0) continue;
+    const double w = heat_volume(m, i);
     double v = 0.0;
     for (auto k = m.offset[i]; k < m.offset[i + 1]; ++k) v += m.volume[k];
-    if (!(v > 0.0) || pebble_power[i] == 0.0) continue;
-    for (auto k = m.offset[i]; k < m.offset[i + 1]; ++k)
-      q[m.cell[k]] += pebble_power[i] * (m.volume[k] / v);
+    if (w > 0.0) {
+      for (auto k = m.offset[i]; k < m.offset[i + 1]; ++k)
+        q[m.cell[k]] += pebble_power[i] * (heat_weight(m, k) / w);
+    } else if (v > 0.0) {  // a lone pebble: the coolant of its cells takes its power
+      for (auto k = m.offset[i]; k < m.offset[i + 1]; ++k)
+        q[m.cell[k]] += pebble_power[i] * (m.volume[k] / v);
+    }
   }
   return q;
+}
+
+double heat_volume(const CellMap& m, std::size_t i) {
+  double w = 0.0;
+  for (auto k = m.offset[i]; k < m.offset[i + 1]; ++k) w += heat_weight(m, k);
+  return w;
 }
 
 }  // namespace pebsim::coupling

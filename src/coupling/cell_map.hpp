@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "dem/particle_set.hpp"
+#include "fluid/fields.hpp"
 #include "fluid/grid.hpp"
 
 namespace pebsim::coupling {
@@ -45,10 +46,31 @@ struct CellMap {
 CellMap map_pebbles(const fluid::Grid& grid, const dem::ParticleSet& p, double min_porosity,
                     double max_porosity = 1.0);
 
+/// Whether cell c carries a solid phase in the coolant solver: its true solid fraction is at least
+/// fluid::min_solid_fraction (fields.hpp has_solid, once the map's solid fraction is handed to
+/// the solver). A cell below it (a pebble's sliver at the bed's free surface) has no T_s, power
+/// or solid storage there.
+inline bool has_solid_phase(const CellMap& m, int c) {
+  return m.solid_fraction[static_cast<std::size_t>(c)] >= fluid::min_solid_fraction;
+}
+
+/// The heat weight of piece k: its volume in a cell with a solid phase, 0 in a cell without.
+/// A pebble's power, heat and surface temperature go with these weights (docs/coupling.md,
+/// "Cells without solid"), so a sliver in a nearly empty cell shares its pebble's values.
+inline double heat_weight(const CellMap& m, std::int64_t k) {
+  const auto u = static_cast<std::size_t>(k);
+  return has_solid_phase(m, m.cell[u]) ? m.volume[u] : 0.0;
+}
+
+/// Sum of the heat weights of pebble i: 0 for a *lone* pebble, wholly in cells without a solid
+/// phase (a pebble falling through the empty freeboard).
+double heat_volume(const CellMap& m, std::size_t i);
+
 /// The coolant's cell power [W] from per-pebble powers P_i [W] (particle order of the map): each
-/// pebble's power spread over the cells it overlaps by volume, as its volume is in the porosity
-/// map: q_c = sum_i P_i V_ic / sum_k V_ik (inactive cells: none, their pieces were moved), so
-/// sum_c q_c = sum_i P_i to rounding (docs/fuel.md, "Per-pebble power").
+/// pebble's power spread over the cells it overlaps by its heat weights,
+/// q_c = sum_i P_i w_ic / sum_k w_ik (inactive cells: none, their pieces were moved; a lone
+/// pebble's by volume, into cells where the coolant takes it), so sum_c q_c = sum_i P_i to
+/// rounding (docs/fuel.md, "Per-pebble power").
 std::vector<double> cell_power(const CellMap& m, std::span<const double> pebble_power);
 
 /// The factor on the radial components of cell (i, j) at a pebble centre at radius r: the axis

@@ -13,7 +13,7 @@
 namespace pebsim::coupling {
 
 namespace {
-constexpr std::uint64_t state_magic = 0x31504f4342455050ULL;  // "PPEBCOP1"
+constexpr std::uint64_t state_magic = 0x32504f4342455050ULL;  // "PPEBCOP2"
 
 double max_abs_change(const std::vector<double>& a, const std::vector<double>& b) {
   if (a.size() != b.size()) return std::numeric_limits<double>::infinity();
@@ -33,7 +33,7 @@ Coupler::Coupler(fluid::Grid grid, fluid::FluidSettings fluid, CouplingSettings 
 
 void Coupler::solve_fresh() {
   solver_ = std::make_unique<fluid::FlowSolver>(grid_, fluid_);
-  solver_->set_porosity(porosity_);
+  solver_->set_porosity(porosity_, solid_fraction_);
   if (!cell_power_.empty()) solver_->set_power(cell_power_);
   solver_->set_pebble_velocity(velocity_r_, velocity_z_);
 }
@@ -55,6 +55,7 @@ ExchangeReport Coupler::exchange(dem::DemSystem& sys, FieldUpdate update, double
   auto& p = sys.particles();
   map_ = map_pebbles(grid_, p, settings_.min_porosity, settings_.max_porosity);
   porosity_ = map_.porosity;
+  solid_fraction_ = map_.solid_fraction;
   velocity_r_ = map_.pebble_velocity_r;
   velocity_z_ = map_.pebble_velocity_z;
   const bool books = settings_.mode == CouplingSettings::Mode::transient;
@@ -68,7 +69,7 @@ ExchangeReport Coupler::exchange(dem::DemSystem& sys, FieldUpdate update, double
       distribute_solid_heat(p);
     }
   } else if (update == FieldUpdate::advance && time_step > 0.0) {
-    solver_->set_porosity(porosity_);
+    solver_->set_porosity(porosity_, solid_fraction_);
     if (!cell_power_.empty()) solver_->set_power(cell_power_);
     solver_->set_pebble_velocity(velocity_r_, velocity_z_);
     if (books) solver_->set_old_solid_energy(mapped_solid_heat(p));
@@ -114,14 +115,14 @@ double Coupler::pebble_heat(std::int64_t id) const {
 std::vector<double> Coupler::mapped_solid_heat(const dem::ParticleSet& p) {
   const fluid::Fields& f = solver_->fields();  // still the old level
   const double t_in = fluid_.flow.inlet_temperature;
-  std::vector<double> heat = orphan_heat_;
-  heat.resize(static_cast<std::size_t>(grid_.cell_count()), 0.0);
+  std::vector<double> heat(static_cast<std::size_t>(grid_.cell_count()), 0.0);
   std::unordered_map<std::int64_t, double> kept;
   kept.reserve(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     const auto b = map_.offset[i], e = map_.offset[i + 1];
-    double volume = 0.0;
-    for (auto k = b; k < e; ++k) volume += map_.volume[k];
+    // By heat weights (cell_map.hpp): a sliver in a cell without a solid phase takes no heat;
+    // a lone pebble (no cell with one) keeps its heat out of the solve until it meets the bed.
+    const double weight = heat_volume(map_, i);
     double q = 0.0;
     if (const auto it = pebble_heat_.find(p.id[i]); it != pebble_heat_.end()) {
       q = it->second;
@@ -132,8 +133,8 @@ std::vector<double> Coupler::mapped_solid_heat(const dem::ParticleSet& p) {
       books_.inserted_j += q;
     }
     kept[p.id[i]] = q;
-    if (volume > 0.0)
-      for (auto k = b; k < e; ++k) heat[map_.cell[k]] += q * map_.volume[k] / volume;
+    if (weight > 0.0)
+      for (auto k = b; k < e; ++k) heat[map_.cell[k]] += q * heat_weight(map_, k) / weight;
   }
   for (const auto& [id, q] : pebble_heat_)
     if (!kept.count(id)) books_.removed_j += q;
@@ -142,20 +143,25 @@ std::vector<double> Coupler::mapped_solid_heat(const dem::ParticleSet& p) {
 }
 
 void Coupler::distribute_solid_heat(const dem::ParticleSet& p) {
+  // A cell with a solid phase holds pebble volume, and its heat weights sum to it; a cell
+  // without one stores no solid heat (the solver's solid_fraction is the map's).
   const std::vector<double> solid = solver_->stored_heat().solid;
-  orphan_heat_.assign(solid.size(), 0.0);
-  books_.orphan_j = 0.0;
-  for (std::size_t c = 0; c < solid.size(); ++c)
-    if (!(map_.solid_volume[c] > 0.0)) {
-      orphan_heat_[c] = solid[c];
-      books_.orphan_j += solid[c];
-    }
+  const fluid::Fields& f = solver_->fields();  // the new level (T_s = T_f without a solid phase)
+  const double t_in = fluid_.flow.inlet_temperature;
   books_.pebbles_j = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    double q = 0.0;
-    for (auto k = map_.offset[i]; k < map_.offset[i + 1]; ++k)
-      q += solid[map_.cell[k]] * map_.volume[k] / map_.solid_volume[map_.cell[k]];
-    pebble_heat_[p.id[i]] = q;
+    const auto [it, fresh] = pebble_heat_.try_emplace(p.id[i], 0.0);
+    double& q = it->second;
+    const auto b = map_.offset[i], e = map_.offset[i + 1];
+    if (heat_volume(map_, i) > 0.0) {
+      q = 0.0;
+      for (auto k = b; k < e; ++k)
+        q += solid[map_.cell[k]] * heat_weight(map_, k) / map_.solid_volume[map_.cell[k]];
+    } else if (fresh) {  // a lone pebble at the first solve: at its coolant's temperature
+      for (auto k = b; k < e; ++k)
+        q += map_.volume[k] * fluid_.pebble.density *
+             fluid::solid_enthalpy(fluid_.pebble, f.solid_temperature[map_.cell[k]], t_in);
+    }  // else a lone pebble keeps its heat
     books_.pebbles_j += q;
   }
 }
@@ -165,11 +171,13 @@ void Coupler::write_state(std::ostream& os) const {
   binary::write(os, index_);
   binary::write(os, static_cast<std::uint8_t>(solver_ != nullptr));
   binary::write(os, porosity_);
+  binary::write(os, solid_fraction_);
   binary::write(os, velocity_r_);
   binary::write(os, velocity_z_);
   binary::write(os, last_porosity_);
   binary::write(os, last_temperature_);
   binary::write(os, last_pressure_drop_);
+  binary::write(os, cell_power_);
 }
 
 void Coupler::read_state(std::istream& is, const dem::ParticleSet* particles) {
@@ -180,16 +188,19 @@ void Coupler::read_state(std::istream& is, const dem::ParticleSet* particles) {
     fail("checkpoint is corrupt: not a pebsim coupling state (bad magic number)");
   std::int64_t index = 0;
   std::uint8_t solved = 0;
-  std::vector<double> porosity, velocity_r, velocity_z, last_porosity, last_temperature;
+  std::vector<double> porosity, solid_fraction, velocity_r, velocity_z, last_porosity,
+      last_temperature, cell_power;
   double last_pressure_drop = 0.0;
   binary::read(is, index);
   binary::read(is, solved);
   binary::read(is, porosity);
+  binary::read(is, solid_fraction);
   binary::read(is, velocity_r);
   binary::read(is, velocity_z);
   binary::read(is, last_porosity);
   binary::read(is, last_temperature);
   binary::read(is, last_pressure_drop);
+  binary::read(is, cell_power);
   if (index < 0) fail("checkpoint is corrupt: exchange count {} is negative", index);
   if (solved > 1) fail("checkpoint is corrupt: solved flag {} is neither 0 nor 1", solved);
   if ((solved != 0) != (index > 0))
@@ -197,12 +208,24 @@ void Coupler::read_state(std::istream& is, const dem::ParticleSet* particles) {
          solved ? "solved" : "not solved");
   const auto nc = static_cast<std::size_t>(grid_.cell_count());
   const std::size_t want = solved ? nc : 0;
-  for (const auto* v : {&porosity, &velocity_r, &velocity_z, &last_porosity, &last_temperature})
+  for (const auto* v :
+       {&porosity, &solid_fraction, &velocity_r, &velocity_z, &last_porosity, &last_temperature})
     if (v->size() != want)
       fail("checkpoint is corrupt: a coupling array has {} cells, the grid {}", v->size(), want);
   for (const auto* v : {&porosity, &last_porosity})
     for (const double e : *v)
       if (!(e >= 0.0 && e <= 1.0)) fail("checkpoint is corrupt: porosity {} outside [0, 1]", e);
+  for (const double s : solid_fraction)  // above 1 where overlapping pebbles fill a small cell
+    if (!(s >= 0.0 && std::isfinite(s))) fail("checkpoint is corrupt: solid fraction {}", s);
+  if (cell_power.empty() != (power_by_id_.empty() || !solved))
+    fail(
+        "checkpoint does not match the case: it was written {} a [fuel] pebble_power file; "
+        "restart with the case that wrote it",
+        cell_power.empty() ? "without" : "with");
+  if (!cell_power.empty() && cell_power.size() != nc)
+    fail("checkpoint is corrupt: {} cell powers for {} cells", cell_power.size(), nc);
+  for (const double q : cell_power)
+    if (!(q >= 0.0 && std::isfinite(q))) fail("checkpoint is corrupt: cell power {} W", q);
   for (const auto* v : {&velocity_r, &velocity_z, &last_temperature})
     for (const double x : *v)
       if (std::isnan(x)) fail("checkpoint is corrupt: a coupling value is NaN");
@@ -219,13 +242,14 @@ void Coupler::read_state(std::istream& is, const dem::ParticleSet* particles) {
   last_porosity_ = std::move(last_porosity);
   last_temperature_ = std::move(last_temperature);
   last_pressure_drop_ = last_pressure_drop;
+  solid_fraction_ = std::move(solid_fraction);
   solver_.reset();
-  if (!solved) return;
-  if (!power_by_id_.empty()) {  // the pebble powers' cell power, as the exchange mapped it
-    if (!particles) throw std::logic_error("Coupler::read_state: pebble powers need the bed");
+  if (particles) {  // the map of the bed now (not the exchange's if it moved since)
     map_ = map_pebbles(grid_, *particles, settings_.min_porosity, settings_.max_porosity);
     map_pebble_power(*particles);
   }
+  cell_power_ = std::move(cell_power);  // the pebble powers' cell power, as the exchange mapped it
+  if (!solved) return;
   solve_fresh();
   solver_->solve_steady();
 }

@@ -99,7 +99,6 @@ class Coupler {
   /// books"), relative to the inlet temperature [J].
   struct HeatBooks {
     double pebbles_j = 0.0;   ///< sum of the pebbles' heat now
-    double orphan_j = 0.0;    ///< solid heat of cells holding no pebble volume (porosity clamp)
     double inserted_j = 0.0;  ///< heat brought in by pebbles new since the first solve
     double removed_j = 0.0;   ///< heat carried out by pebbles that left the bed
   };
@@ -107,10 +106,11 @@ class Coupler {
   /// The heat of pebble `id` [J] (0 when it has none yet).
   double pebble_heat(std::int64_t id) const;
 
-  /// Inputs and change references of the last exchange; read_state re-solves the fields from
-  /// them (steady mode), identical to the ones written.
+  /// Inputs (porosity, solid fraction, pebble velocity, the pebble power file's cell power) and
+  /// change references of the last exchange; read_state re-solves the fields from them (steady
+  /// mode), identical to the ones written.
   void write_state(std::ostream& os) const;
-  /// `particles`: the restored bed, to map the pebble powers of set_pebble_power (needed then).
+  /// `particles`: the restored bed, mapped for map() and the pebble powers of set_pebble_power.
   void read_state(std::istream& is, const dem::ParticleSet* particles = nullptr);
 
  private:
@@ -118,7 +118,8 @@ class Coupler {
   /// The old solid heat per cell: the pebbles' heat at their new positions (map_), pebbles new
   /// since the last solve bringing the heat of their cells' old T_s.
   std::vector<double> mapped_solid_heat(const dem::ParticleSet& p);
-  /// Shares each cell's new solid heat among its pebbles by volume.
+  /// Shares each cell's new solid heat among its pebbles by their heat weights (a lone pebble
+  /// keeps its heat).
   void distribute_solid_heat(const dem::ParticleSet& p);
   /// With set_pebble_power: the pebble powers and cell power of map_ for `p`.
   void map_pebble_power(const dem::ParticleSet& p);
@@ -129,11 +130,11 @@ class Coupler {
   std::unique_ptr<fluid::FlowSolver> solver_;
   CellMap map_;
   std::int64_t index_ = 0;
-  std::vector<double> porosity_, velocity_r_, velocity_z_;  // inputs of the last solve
+  std::vector<double> porosity_, solid_fraction_, velocity_r_, velocity_z_;  // inputs of the
+                                                                             // last solve
   std::vector<double> last_porosity_, last_temperature_;
   double last_pressure_drop_ = 0.0;
   std::unordered_map<std::int64_t, double> pebble_heat_;  ///< transient: id -> heat [J]
-  std::vector<double> orphan_heat_;                       ///< per cell [J]
   HeatBooks books_;
   std::vector<double> power_by_id_, pebble_power_, cell_power_;
 };

@@ -95,10 +95,14 @@ std::vector<double> pebble_temperatures(const CellMap& m, const fluid::Fields& f
   const std::size_t n = m.offset.size() - 1;
   std::vector<double> t(n, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
+    // By heat weights: a sliver in a cell without a solid phase (whose T_s is a placeholder)
+    // takes no part; a lone pebble has its cells' placeholder T_s = T_f, the coolant's.
+    const bool lone = !(heat_volume(m, i) > 0.0);
     double sum = 0.0, vol = 0.0;
     for (auto k = m.offset[i]; k < m.offset[i + 1]; ++k) {
-      sum += m.volume[k] * f.solid_temperature[m.cell[k]];
-      vol += m.volume[k];
+      const double w = lone ? m.volume[k] : heat_weight(m, k);
+      sum += w * f.solid_temperature[m.cell[k]];
+      vol += w;
     }
     t[i] = vol > 0.0 ? sum / vol : 0.0;
   }

@@ -60,7 +60,8 @@ FluidForces fluid_forces(const CellMap& map, const dem::ParticleSet& p, const fl
 /// over all cells: what the drag parts above must add up to.
 Vec3 coolant_drag_total(const fluid::Grid& g, const CellMap& map, const fluid::Fields& f);
 
-/// Pebble surface temperature: the volume-weighted T_s of the cells the pebble overlaps [K].
+/// Pebble surface temperature: the T_s of the cells the pebble overlaps, weighted by its heat
+/// weights (cell_map.hpp heat_weight) [K].
 std::vector<double> pebble_temperatures(const CellMap& map, const fluid::Fields& f);
 
 }  // namespace pebsim::coupling

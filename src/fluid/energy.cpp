@@ -79,7 +79,8 @@ void add_cell_terms(const Problem& p, const Fields& f, const EnergyCoefficients&
   for (int c = 0; c < g.cell_count(); ++c) {
     if (net.unknown[c] < 0) continue;
     const int fl = fluid_row(net, c), so = solid_row(net, c);
-    if (has_solid(f, c)) {
+    const bool solid = has_solid(f, c);
+    if (solid) {
       const double ex = e.exchange[c];
       t.emplace_back(fl, fl, ex);
       t.emplace_back(fl, so, -ex);
@@ -87,11 +88,13 @@ void add_cell_terms(const Problem& p, const Fields& f, const EnergyCoefficients&
       t.emplace_back(so, fl, -ex);
       rhs[so] += f.power[c];
     } else {
-      // No solid phase: a trivial solid row T_s = T_f that nothing reads back (no exchange, power
-      // or solid conduction here; kappa_s = 0 closes its faces): a finite placeholder, absent
-      // (NaN) in the outputs and left out of the summaries.
+      // No solid phase: a trivial solid row T_s = T_f that nothing reads back (no exchange or
+      // solid conduction here; kappa_s = 0 closes its faces): a finite placeholder, absent (NaN)
+      // in the outputs and left out of the summaries. Power given to the cell anyway (a lone
+      // pebble's, from a pebble power file) goes to the coolant.
       t.emplace_back(so, so, 1.0);
       t.emplace_back(so, fl, -1.0);
+      rhs[fl] += f.power[c];
     }
     if (dt > 0.0) {
       // Conservative storage (docs/flow.md, "Transient"): (E_new - E_old) / dt with the fluid's
@@ -99,14 +102,20 @@ void add_cell_terms(const Problem& p, const Fields& f, const EnergyCoefficients&
       // E = (1 - eps) rho_s h_s(T_s) V, h_s = int_{T_in}^{T_s} c_s; E_old from the time level
       // (for the solid: the pebbles' heat at their new positions in a coupled run). The solid's
       // h_s is linearised at the iterate T*: h_s(T) ~ h_s(T*) + c_s(T*) (T - T*).
+      // A cell without a solid phase stores no solid heat; the solid heat it held at the old
+      // level (its solid went below min_solid_fraction) is released to its coolant.
       const double cf =
           f.porosity[c] * props[c].density * props[c].specific_heat * g.volume(c) / dt;
+      t.emplace_back(fl, fl, cf);
+      rhs[fl] += old.fluid_energy[c] / dt;
+      if (!solid) {
+        rhs[fl] += old.solid_energy[c] / dt;
+        continue;
+      }
       const double ms = (1.0 - f.porosity[c]) * p.settings.pebble.density * g.volume(c) / dt;
       const double ts = f.solid_temperature[c];
       const double cs = ms * p.settings.pebble.specific_heat_at(ts);
-      t.emplace_back(fl, fl, cf);
       t.emplace_back(so, so, cs);
-      rhs[fl] += old.fluid_energy[c] / dt;
       rhs[so] += old.solid_energy[c] / dt + cs * (ts - t_ref) -
                  ms * solid_enthalpy(p.settings.pebble, ts, t_ref);
     }
@@ -155,7 +164,8 @@ double solid_enthalpy(const PebbleMaterial& m, double T, double T_ref) {
   return half * sum;
 }
 
-StoredHeat stored_heat(const Problem& p, const Fields& f, const std::vector<double>& porosity) {
+StoredHeat stored_heat(const Problem& p, const Fields& f, const std::vector<double>& porosity,
+                       const std::vector<double>& solid_fraction) {
   const Grid& g = p.grid;
   const double t_ref = p.settings.flow.inlet_temperature;
   const auto props = cell_properties(g, p.settings, f);
@@ -164,8 +174,10 @@ StoredHeat stored_heat(const Problem& p, const Fields& f, const std::vector<doub
     if (p.network.unknown[c] < 0) continue;
     h.fluid[c] = porosity[c] * props[c].density * props[c].specific_heat *
                  (f.fluid_temperature[c] - t_ref) * g.volume(c);
-    h.solid[c] = (1.0 - porosity[c]) * p.settings.pebble.density * g.volume(c) *
-                 solid_enthalpy(p.settings.pebble, f.solid_temperature[c], t_ref);
+    const double s = solid_fraction.empty() ? 1.0 - porosity[c] : solid_fraction[c];
+    if (s >= min_solid_fraction)  // no solid phase: no solid heat (T_s is a placeholder there)
+      h.solid[c] = (1.0 - porosity[c]) * p.settings.pebble.density * g.volume(c) *
+                   solid_enthalpy(p.settings.pebble, f.solid_temperature[c], t_ref);
   }
   return h;
 }

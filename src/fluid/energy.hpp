@@ -50,10 +50,12 @@ class EnergySolver {
 double solid_enthalpy(const PebbleMaterial& m, double T, double T_ref);
 
 /// The heat stored in each cell relative to the inlet temperature [J]: fluid eps rho c (T_f -
-/// T_in) V (coolant properties at f's T_f), solid (1 - eps) rho_s h_s(T_s) V, for `porosity`
-/// (f's or an earlier level's); 0 outside the unknowns. The books of the transient energy
-/// equations (docs/flow.md, "Transient").
-StoredHeat stored_heat(const Problem& p, const Fields& f, const std::vector<double>& porosity);
+/// T_in) V (coolant properties at f's T_f), solid (1 - eps) rho_s h_s(T_s) V where the cell has a
+/// solid phase (fields.hpp has_solid: the true `solid_fraction`, or 1 - eps where it is empty),
+/// for `porosity` and `solid_fraction` (f's or an earlier level's); 0 outside the unknowns. The
+/// books of the transient energy equations (docs/flow.md, "Transient").
+StoredHeat stored_heat(const Problem& p, const Fields& f, const std::vector<double>& porosity,
+                       const std::vector<double>& solid_fraction);
 
 /// The energy equations linearised at the current temperatures, A theta = b (exposed for tests).
 struct EnergySystem {

@@ -175,7 +175,8 @@ void FlowSolver::set_porosity(std::vector<double> porosity, std::vector<double> 
   if (!solid_fraction.empty() && solid_fraction.size() != porosity.size())
     fail("set_porosity: {} solid fractions for {} cells", solid_fraction.size(), porosity.size());
   for (const double s : solid_fraction)
-    if (!(s >= 0.0 && s <= 1.0)) fail("set_porosity: solid fraction {} outside [0, 1]", s);
+    if (!(s >= 0.0 && std::isfinite(s)))
+      fail("set_porosity: solid fraction {} is negative or not finite", s);
   for (int c = 0; c < grid_.cell_count(); ++c) {
     if (!grid_.active(c)) {
       porosity[c] = 1.0;
@@ -225,6 +226,7 @@ void FlowSolver::set_pebble_velocity(std::vector<double> vr, std::vector<double>
 SolveReport FlowSolver::solve_steady() {
   SolveReport r = impl_->converge(Problem{grid_, settings_, impl_->network}, fields_, 0.0);
   impl_->old.porosity = fields_.porosity;  // the level a following step starts from
+  impl_->old.solid_fraction = fields_.solid_fraction;
   impl_->last_dt = 0.0;
   return r;
 }
@@ -236,7 +238,8 @@ void FlowSolver::set_old_solid_energy(std::vector<double> energy) {
 }
 
 StoredHeat FlowSolver::stored_heat() const {
-  return fluid::stored_heat(Problem{grid_, settings_, impl_->network}, fields_, fields_.porosity);
+  return fluid::stored_heat(Problem{grid_, settings_, impl_->network}, fields_, fields_.porosity,
+                            fields_.solid_fraction);
 }
 
 SolveReport FlowSolver::step(double dt) {
@@ -246,18 +249,21 @@ SolveReport FlowSolver::step(double dt) {
   old.velocity_z = fields_.velocity_z;
   old.fluid_temperature = fields_.fluid_temperature;
   old.solid_temperature = fields_.solid_temperature;
-  if (old.porosity.empty()) old.porosity = fields_.porosity;
+  if (old.porosity.empty())
+    old.porosity = fields_.porosity, old.solid_fraction = fields_.solid_fraction;
   old.density.resize(grid_.cell_count());
   for (int c = 0; c < grid_.cell_count(); ++c)
     old.density[c] = settings_.coolant.at(fields_.fluid_temperature[c]).density;
   const Problem p{grid_, settings_, impl_->network};
-  StoredHeat h = fluid::stored_heat(p, fields_, old.porosity);  // the old level's books
+  // The old level's books (its porosity and solid presence, the old T_s).
+  StoredHeat h = fluid::stored_heat(p, fields_, old.porosity, old.solid_fraction);
   old.fluid_energy = std::move(h.fluid);
   old.solid_energy = impl_->next_old_solid_energy.empty()
                          ? std::move(h.solid)
                          : std::exchange(impl_->next_old_solid_energy, {});
   SolveReport r = impl_->converge(p, fields_, dt);
   old.porosity = fields_.porosity;
+  old.solid_fraction = fields_.solid_fraction;
   impl_->last_dt = dt;
   return r;
 }

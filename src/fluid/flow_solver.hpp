@@ -49,8 +49,9 @@ class FlowSolver {
   const Fields& fields() const { return fields_; }
 
   /// Per-cell porosity; active cells must be in (0, 1] (1: no pebbles). Recomputes the power map.
-  /// solid_fraction: per cell, the true (unclamped) solid fraction in [0, 1] where `porosity` is
-  /// clamped (the coupled run's cell map); empty: 1 - porosity. A cell with less solid than
+  /// solid_fraction: per cell, the true (unclamped) solid fraction >= 0 where `porosity` is
+  /// clamped (the coupled run's cell map; above 1 where overlapping pebbles fill a cell smaller
+  /// than a pebble); empty: 1 - porosity. A cell with less solid than
   /// min_solid_fraction (fields.hpp) has no solid phase: no power, exchange or T_s there.
   void set_porosity(std::vector<double> porosity, std::vector<double> solid_fraction = {});
   /// Replaces the power map's cell powers [W] (>= 0, none in inactive cells) by `power`, e.g. the

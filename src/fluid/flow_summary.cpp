@@ -168,7 +168,7 @@ void transient_balance(const Problem& p, const Fields& f, const std::vector<doub
       s.outlet_heat_flow_w +=
           mass_flux[k] * props[l.p].specific_heat * (f.fluid_temperature[l.p] - t_in);
   }
-  const StoredHeat now = stored_heat(p, f, f.porosity);
+  const StoredHeat now = stored_heat(p, f, f.porosity, f.solid_fraction);
   double change = 0.0;
   for (int c = 0; c < p.grid.cell_count(); ++c) {
     change += now.fluid[c] + now.solid[c];

@@ -63,6 +63,7 @@ struct TimeLevel {
   std::vector<double> velocity_r, velocity_z;                ///< faces [m/s]
   std::vector<double> fluid_temperature, solid_temperature;  ///< cells [K]
   std::vector<double> porosity, density;                     ///< cells; density of the coolant
+  std::vector<double> solid_fraction;  ///< cells: the true solid fraction (Fields's; may be empty)
   /// Cells: the heat stored at this level relative to T_in [J] (energy.hpp's stored_heat; the
   /// solid's may instead be the pebbles' heat mapped to their new positions, coupler.hpp).
   std::vector<double> fluid_energy, solid_energy;

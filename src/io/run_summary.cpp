@@ -96,14 +96,14 @@ CoolantSummary coolant_summary(const fluid::FlowSolver& solver, const fluid::Sol
   c.grid_axial_cells = g.nz();
   c.grid_dr_m = g.dr();
   c.grid_dz_m = g.dz();
-  // Cells without pebbles carry the porosity clamp's token solid (and its share of the power):
-  // the surface maxima are taken over cells with a solid fraction of at least 5 %.
+  // The surface maxima over the cells with a solid phase (fields.hpp has_solid: T_s is a
+  // placeholder elsewhere); the packing of the true solid fraction.
   double ts = 0.0, dts = -1e300, solid = 0.0, volume = 0.0;
   for (int cell = 0; cell < g.cell_count(); ++cell) {
     if (!g.active(cell)) continue;
-    solid += (1.0 - f.porosity[cell]) * g.volume(cell);
+    solid += fluid::true_solid_fraction(f, cell) * g.volume(cell);
     volume += g.volume(cell);
-    if (1.0 - f.porosity[cell] < 0.05) continue;
+    if (!fluid::has_solid(f, cell)) continue;
     ts = std::max(ts, f.solid_temperature[cell]);
     dts = std::max(dts, f.solid_temperature[cell] - f.fluid_temperature[cell]);
   }

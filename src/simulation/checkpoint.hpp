@@ -84,8 +84,9 @@ class Checkpoint {
 namespace checkpoint_format {
 /// 1: pebsim 0.1 before checksums (unreadable); 2: before the DEM state held the per-pebble drag
 /// of the coupling (issue 11); 3: before it held the pebble temperatures of the friction table
-/// (issue 15).
-inline constexpr std::uint32_t version = 5;
+/// (issue 15); 4: before the window of the steady test; 5: before the coupling state held the
+/// solid fraction and the pebble power file's cell power (issue 11 item 2).
+inline constexpr std::uint32_t version = 6;
 inline constexpr std::string_view magic = "PEBSIMCP";
 inline constexpr std::size_t header_bytes = 32;
 inline constexpr std::string_view dem_kind = "DEM1";

@@ -63,12 +63,26 @@ TEST(PebblePowerMap, CellPowerIsThePebblePowersByVolume) {
     const double s = q[g.cell(1, j)] + q[g.cell(2, j)];
     EXPECT_NEAR(s, 320.0, 1e-12 * 640.0) << j;
   }
-  // Pebble 3's four pieces: each cell's power is P V_ic / V_i with V_ic from the map.
-  double v3 = 0.0;
-  for (auto k = m.offset[3]; k < m.offset[4]; ++k) v3 += m.volume[k];
+  // Pebble 3's four pieces: a cell with a solid phase gets P V_ic / W_i, W_i the pebble's volume
+  // in such cells; its slivers in cells below min_solid_fraction (no solid phase) get none
+  // (docs/coupling.md, "Cells without solid").
+  double v3 = 0.0, w3 = 0.0;
+  int slivers = 0;
+  for (auto k = m.offset[3]; k < m.offset[4]; ++k) {
+    v3 += m.volume[k];
+    if (coupling::has_solid_phase(m, m.cell[k])) w3 += m.volume[k];
+  }
   EXPECT_NEAR(v3, v, 1e-12 * v);
-  for (auto k = m.offset[3]; k < m.offset[4]; ++k)
-    EXPECT_GT(q[m.cell[k]], 333.3 * m.volume[k] / v3 * (1 - 1e-12));
+  EXPECT_NEAR(coupling::heat_volume(m, 3), w3, 1e-15 * v);
+  for (auto k = m.offset[3]; k < m.offset[4]; ++k) {
+    if (coupling::has_solid_phase(m, m.cell[k])) {
+      EXPECT_NEAR(q[m.cell[k]], 333.3 * m.volume[k] / w3, 1e-12 * 333.3);
+    } else {
+      ++slivers;
+      EXPECT_EQ(q[m.cell[k]], 0.0);
+    }
+  }
+  EXPECT_GE(slivers, 1);  // the pebble has a sliver in a nearly empty cell
   // A pebble-free cell gets nothing; a mismatched list of powers is refused.
   EXPECT_EQ(q[g.cell(0, 7)], 0.0);
   EXPECT_ANY_THROW(coupling::cell_power(m, std::vector<double>{1.0}));

@@ -55,7 +55,6 @@ TEST(TransientHeatBooks, PebbleHeatChangeEqualsPowerMinusHeatToCoolant) {
 
   cp.exchange(sys, coupling::FieldUpdate::steady);
   const double pebbles0 = cp.heat_books().pebbles_j, fluid0 = fluid_heat(cp);
-  const double orphan0 = cp.heat_books().orphan_j;
   const std::vector<int> cells0(cp.map().cell.begin(), cp.map().cell.end());
   const auto z0 = sys.particles().position;
   const int steps = 200;
@@ -77,8 +76,7 @@ TEST(TransientHeatBooks, PebbleHeatChangeEqualsPowerMinusHeatToCoolant) {
   for (std::size_t i = 0; i < z0.size(); ++i)
     moved = std::max(moved, std::abs(sys.particles().position[i].z - z0[i].z));
   EXPECT_GT(moved, 5e-4);  // ~1 mm in 0.06 s: short, see docs/coupling.md
-  const double change =
-      (b.pebbles_j - pebbles0) + (b.orphan_j - orphan0) + (fluid_heat(cp) - fluid0);
+  const double change = (b.pebbles_j - pebbles0) + (fluid_heat(cp) - fluid0);
   // The fields start from the steady state of the lattice: the pebbles' motion stores heat.
   EXPECT_GT(std::abs(b.pebbles_j - pebbles0), 1e-6 * scale);
   EXPECT_NEAR(change, books, 1e-9 * scale);
