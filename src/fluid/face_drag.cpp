@@ -56,12 +56,33 @@ FaceDrag face_drag(const Link& l, const Fields& f, const std::vector<CoolantStat
   d.slip_normal = u - d.pebble_normal;
   const double wt = link_mean(l, ut) - link_mean(l, vt);
   d.slip = std::hypot(d.slip_normal, wt);
-  const DragLaw la = law_of(a, s, laws), lb = law_of(b, s, laws);
-  d.drag = drag(la, d.eps, d.slip, d.rho, mu, s.pebble.diameter);
-  if (lb != la) {
-    const DragCoefficient other = drag(lb, d.eps, d.slip, d.rho, mu, s.pebble.diameter);
-    d.drag = {0.5 * (d.drag.beta + other.beta), 0.5 * (d.drag.dbeta_dslip + other.dbeta_dslip)};
+  if (a == b) {  // boundary face: its one cell
+    d.drag = drag(law_of(a, s, laws), f.porosity[a], d.slip, d.rho, mu, s.pebble.diameter);
+    return d;
   }
+  // Two half-cells in series along the flow. The superficial velocity U = eps u is continuous
+  // through the face, and in half-cell c the bed resists with eps_c dp/dx = beta_c u_c, i.e.
+  // dp/dx = (beta_c / eps_c^2) U: the pressure drops of the halves add, so the face resistance is
+  // the length-weighted mean of beta/eps^2 (resistances in series, as Darcy permeabilities of
+  // layers normal to the flow combine harmonically), and the face momentum equation
+  // eps_f dp/dn = beta_f u_f with u_f = U / eps_f needs beta_f = eps_f^2 mean(beta_c / eps_c^2).
+  // Each half at its own porosity, law, coolant properties and interstitial slip u_f eps_f/eps_c.
+  // Cell centres lie midway between faces (uniform grid), so the half-cell weights are 1/2.
+  const double w[2] = {0.5, 0.5};
+  const int cells[2] = {a, b};
+  DragCoefficient sum;
+  double half[2] = {0.0, 0.0};
+  for (int k = 0; k < 2; ++k) {
+    const int c = cells[k];
+    const double eps_c = f.porosity[c], ratio = d.eps / eps_c;
+    const DragCoefficient h = drag(law_of(c, s, laws), eps_c, d.slip * ratio, props[c].density,
+                                   props[c].viscosity, s.pebble.diameter);
+    half[k] = w[k] * d.eps * d.eps * h.beta / (eps_c * eps_c);
+    sum.beta += half[k];
+    sum.dbeta_dslip += w[k] * d.eps * d.eps * h.dbeta_dslip * ratio / (eps_c * eps_c);
+  }
+  d.drag = sum;
+  if (sum.beta > 0.0) d.share_p = half[0] / sum.beta;  // cells[0] = a = l.p on an interior face
   return d;
 }
 

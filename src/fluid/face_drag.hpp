@@ -17,8 +17,9 @@ DragCoefficient drag(DragLaw law, double eps, double slip, double rho, double mu
 /// region (cell_region). Empty when no region names a law (every cell then uses `drag`).
 std::vector<DragLaw> cell_drag_laws(const Grid& g, const FlowSettings& s);
 
-/// The drag on one face for the current velocities. Today beta is evaluated at the face means of
-/// eps, rho and mu of the two cells.
+/// The drag on one face for the current velocities: beta of the two half-cells in series (each at
+/// its own porosity, law and coolant properties; beta_f = eps_f^2 mean(beta_c / eps_c^2), see
+/// face_drag.cpp), with eps_f and rho the face means of the two cells.
 struct FaceDrag {
   DragCoefficient drag;
   double eps = 0.0;            ///< face porosity
@@ -26,11 +27,15 @@ struct FaceDrag {
   double slip_normal = 0.0;    ///< u - v normal to the face [m/s]
   double slip = 0.0;           ///< |u - v| with the tangential part from the cell centres [m/s]
   double pebble_normal = 0.0;  ///< v normal to the face [m/s]
+  /// The share of the face's drag pressure drop (dn beta slip_normal / eps) across the half-cell
+  /// of link cell p (its beta_c / eps_c^2 of the sum; 1/2 on a boundary face or without drag):
+  /// how update_derived places the face pressure between the two cell centres.
+  double share_p = 0.5;
 };
 
 /// Reads f's face velocities, cell-centre velocities, porosity and pebble velocities. laws: per
 /// cell (cell_drag_laws; null or empty: s.flow.drag); on a face between cells of different laws
-/// beta and its derivative are the mean of the two laws at the face state.
+/// each half-cell resists with its own law.
 FaceDrag face_drag(const Link& l, const Fields& f, const std::vector<CoolantState>& props,
                    const FluidSettings& s, const std::vector<DragLaw>* laws = nullptr);
 

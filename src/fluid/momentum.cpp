@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "core/error.hpp"
 #include "fluid/iterative.hpp"
@@ -213,30 +214,61 @@ Residuals MomentumSolver::iterate(const Problem& p, Fields& f, double dt, const 
   return r;
 }
 
+namespace {
+
+/// The pressure on link l's face [Pa]. An interior face splits the drop p_p - p_n between its two
+/// half-cells as the face momentum equation eps (p_p - p_n) / dn = beta slip + eps rho g + ...
+/// makes it: the drag part dn beta slip / eps by the halves' series resistances (FaceDrag
+/// share_p), the hydrostatic part by each half's own density, the rest (inertia, Brinkman,
+/// storage) evenly. The inlet face extrapolates its cell's own drag and head; the outlet is p_out.
+double face_pressure(const Problem& p, const Link& l, const Fields& f,
+                     const std::vector<CoolantState>& props) {
+  const double g = l.axial ? p.settings.flow.gravity : 0.0;
+  const double p_out = p.settings.flow.outlet_pressure;
+  if (l.kind == LinkKind::outlet) return p_out;
+  const FaceDrag d = face_drag(l, f, props, p.settings, &p.network.drag_law);
+  if (l.kind == LinkKind::inlet) {
+    const int c = link_cell(l);
+    const double grad = -(d.drag.beta * d.slip_normal) / d.eps - d.rho * g;
+    return f.pressure[c] + grad * (l.p < 0 ? -l.dn : l.dn);  // the face below or above its cell
+  }
+  const double total = f.pressure[l.p] - f.pressure[l.n];
+  const double friction = d.eps > 0.0 ? l.dn * d.drag.beta * d.slip_normal / d.eps : 0.0;
+  const double head_p = 0.5 * l.dn * props[l.p].density * g;
+  const double head_n = 0.5 * l.dn * props[l.n].density * g;
+  const double rest = total - friction - head_p - head_n;
+  return f.pressure[l.p] - (d.share_p * friction + head_p + 0.5 * rest);
+}
+
+}  // namespace
+
 void MomentumSolver::update_derived(const Problem& p, Fields& f) const {
+  // The cell-centre pressure gradient handed to the pebbles: the difference of the pressures on
+  // the cell's two faces over its width, so that across a porosity step each cell carries its own
+  // bed's gradient and the pebbles of a column receive its frictional drop times its area
+  // (docs/coupling.md). A cell with one open face in a direction (the axis, a wall): the half-cell
+  // gradient from its centre to that face. Uniform cells: the mean of the two face gradients.
   const Grid& g = p.grid;
+  const int nc = g.cell_count();
   const auto props = cell_properties(g, p.settings, f);
   update_cell_velocities(g, f);
-  std::vector<double> sum_r(g.cell_count(), 0.0), sum_z(g.cell_count(), 0.0);
-  std::vector<int> n_r(g.cell_count(), 0), n_z(g.cell_count(), 0);
-  const double p_out = p.settings.flow.outlet_pressure;
+  constexpr double none = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> lo_r(nc, none), hi_r(nc, none), lo_z(nc, none), hi_z(nc, none);
   for (const Link& l : p.network.links) {
-    auto& sum = l.axial ? sum_z : sum_r;
-    auto& cnt = l.axial ? n_z : n_r;
-    if (l.kind == LinkKind::inlet) {
-      const FaceDrag d = face_drag(l, f, props, p.settings, &p.network.drag_law);
-      const double grad = -(d.drag.beta * d.slip_normal) / d.eps - d.rho * p.settings.flow.gravity;
-      sum[link_cell(l)] += grad, ++cnt[link_cell(l)];
-      continue;
-    }
-    const double pp = l.p >= 0 ? f.pressure[l.p] : p_out, pn = l.n >= 0 ? f.pressure[l.n] : p_out;
-    const double grad = (pn - pp) / l.dn;
-    if (l.p >= 0) sum[l.p] += grad, ++cnt[l.p];
-    if (l.n >= 0) sum[l.n] += grad, ++cnt[l.n];
+    const double pf = face_pressure(p, l, f, props);
+    if (l.p >= 0) (l.axial ? hi_z : hi_r)[l.p] = pf;
+    if (l.n >= 0) (l.axial ? lo_z : lo_r)[l.n] = pf;
   }
-  for (int c = 0; c < g.cell_count(); ++c) {
-    f.pressure_gradient_r[c] = n_r[c] ? sum_r[c] / n_r[c] : 0.0;
-    f.pressure_gradient_z[c] = n_z[c] ? sum_z[c] / n_z[c] : 0.0;
+  auto gradient = [&](double lo, double hi, double centre, double width) {
+    const bool has_lo = !std::isnan(lo), has_hi = !std::isnan(hi);
+    if (has_lo && has_hi) return (hi - lo) / width;
+    if (has_hi) return (hi - centre) / (0.5 * width);
+    if (has_lo) return (centre - lo) / (0.5 * width);
+    return 0.0;
+  };
+  for (int c = 0; c < nc; ++c) {
+    f.pressure_gradient_r[c] = gradient(lo_r[c], hi_r[c], f.pressure[c], g.dr());
+    f.pressure_gradient_z[c] = gradient(lo_z[c], hi_z[c], f.pressure[c], g.dz());
     f.drag_coefficient[c] =
         g.active(c) ? cell_drag_coefficient(c, f, props, p.settings, &p.network.drag_law) : 0.0;
   }

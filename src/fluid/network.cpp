@@ -65,17 +65,28 @@ std::vector<CoolantState> cell_properties(const Grid& g, const FluidSettings& s,
 }
 
 void update_cell_velocities(const Grid& g, Fields& f) {
+  const auto& eps = f.porosity;
   for (int j = 0; j < g.nz(); ++j)
     for (int i = 0; i < g.nr(); ++i) {
       const int c = g.cell(i, j);
+      // Face porosities: the mean with the neighbour across the face (the cell's own on the
+      // grid's boundary; a closed face has no area and no weight).
+      const double er0 = i > 0 ? 0.5 * (eps[c] + eps[g.cell(i - 1, j)]) : eps[c];
+      const double er1 = i + 1 < g.nr() ? 0.5 * (eps[c] + eps[g.cell(i + 1, j)]) : eps[c];
+      const double ez0 = j > 0 ? 0.5 * (eps[c] + eps[g.cell(i, j - 1)]) : eps[c];
+      const double ez1 = j + 1 < g.nz() ? 0.5 * (eps[c] + eps[g.cell(i, j + 1)]) : eps[c];
       const int r0 = g.radial_face(i, j), r1 = g.radial_face(i + 1, j);
       const double a0 = g.radial_area(r0), a1 = g.radial_area(r1);
       f.cell_velocity_r[c] =
-          a0 + a1 > 0.0 ? (a0 * f.velocity_r[r0] + a1 * f.velocity_r[r1]) / (a0 + a1) : 0.0;
+          a0 + a1 > 0.0
+              ? (a0 * er0 * f.velocity_r[r0] + a1 * er1 * f.velocity_r[r1]) / ((a0 + a1) * eps[c])
+              : 0.0;
       const int z0 = g.axial_face(i, j), z1 = g.axial_face(i, j + 1);
       const double b0 = g.axial_area(z0), b1 = g.axial_area(z1);
       f.cell_velocity_z[c] =
-          b0 + b1 > 0.0 ? (b0 * f.velocity_z[z0] + b1 * f.velocity_z[z1]) / (b0 + b1) : 0.0;
+          b0 + b1 > 0.0
+              ? (b0 * ez0 * f.velocity_z[z0] + b1 * ez1 * f.velocity_z[z1]) / ((b0 + b1) * eps[c])
+              : 0.0;
     }
 }
 

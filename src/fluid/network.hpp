@@ -78,7 +78,10 @@ struct StoredHeat {
 double link_mean(const Link& l, const std::vector<double>& v);
 /// Coolant properties at each cell's fluid temperature.
 std::vector<CoolantState> cell_properties(const Grid& g, const FluidSettings& s, const Fields& f);
-/// Interstitial cell-centre velocities from the faces (open-area weighted).
+/// Interstitial cell-centre velocities from the faces: the open-area weighted mean of the faces'
+/// superficial velocities eps_f u_f (eps_f the face porosity, link_mean's) over the cell's eps, so
+/// that across a porosity step each cell moves at its own U / eps_c (the mean of u_f where eps is
+/// uniform).
 void update_cell_velocities(const Grid& g, Fields& f);
 
 }  // namespace pebsim::fluid

@@ -140,7 +140,43 @@ TEST(FluidForce, FixedBedCarriesFrictionalPressureDropTimesAreaPlusBuoyancy) {
   const double area = pi * 0.3 * 0.3;
   const double friction = s.frictional_pressure_drop_pa * area;
   ASSERT_GT(friction, 0.3 * buoyancy);  // the test sees the drag, not only the buoyancy
-  EXPECT_NEAR(fz, friction + buoyancy, 0.01 * friction) << "friction " << friction << " N";
+  // 0.35 % with the series face drag and the face-pressure gradient (0.45 % with beta at the mean
+  // porosity and the mean of the face gradients): the rest is the cell- against face-evaluated
+  // non-linear drag where the wall channel bends the flow.
+  EXPECT_NEAR(fz, friction + buoyancy, 5e-3 * friction) << "friction " << friction << " N";
+}
+
+// Issue 11 item 2: a column of two beds, eps = 0.39 below z = 0.3 m and 0.6 above, one cell wide
+// (no radial flow). Each cell, also the two at the porosity step, carries its own bed's Ergun
+// gradient dp/dz = -(beta_c / eps_c^2) U - rho g (Ergun 1952, superficial U), and the column's
+// frictional drop is the sum of the two beds', to the solver's tolerance. Before:
+// beta at the mean porosity on the step face and the mean of the face gradients mixed the beds'
+// gradients in the two cells beside it (30 % low below it, 63 % high above it; the column's
+// frictional drop 2.6 % low).
+TEST(FluidForce, EachCellOfALayeredBedCarriesItsOwnGradient) {
+  const auto g = fluid::Grid(cylinder(), {0.3, 0.05, 0.0});
+  ASSERT_EQ(g.nr(), 1);
+  fluid::FlowSolver solver(g, salt(113.0));
+  std::vector<double> eps(g.cell_count());
+  for (int j = 0; j < g.nz(); ++j) eps[g.cell(0, j)] = g.z_centre(j) < 0.3 ? 0.39 : 0.6;
+  solver.set_porosity(eps);
+  solver.solve_steady();
+  const fluid::Fields& f = solver.fields();
+  const double rho = 1950.0, mu = fluid::FluidSettings{}.coolant.constants.viscosity, d = 0.06;
+  const double area = pi * 0.3 * 0.3, U = 113.0 / (rho * area);
+  auto ergun = [&](double e) {  // frictional dp/dx of a bed at superficial U [Pa/m]
+    return 150.0 * mu * (1 - e) * (1 - e) * U / (e * e * e * d * d) +
+           1.75 * rho * (1 - e) * U * U / (e * e * e * d);
+  };
+  double expected_drop = 0.0;
+  for (int j = 0; j < g.nz(); ++j) {
+    const int c = g.cell(0, j);
+    EXPECT_NEAR(f.cell_velocity_z[c], U / eps[c], 1e-9 * U) << "row " << j;
+    EXPECT_NEAR(-f.pressure_gradient_z[c] - rho * 9.81, ergun(eps[c]), 1e-6 * ergun(0.39))
+        << "row " << j << " at z = " << g.z_centre(j);
+    expected_drop += ergun(eps[c]) * g.dz();
+  }
+  EXPECT_NEAR(solver.summary().frictional_pressure_drop_pa, expected_drop, 1e-6 * expected_drop);
 }
 
 namespace {
