@@ -217,6 +217,17 @@ nlohmann::json physics_fingerprint(const io::DemCase& c, const fluid::FluidSetti
   return nlohmann::json::parse(f.dump());
 }
 
+void add_pebble_power(nlohmann::json& fingerprint, const std::vector<double>& power_by_id) {
+  if (power_by_id.empty()) return;
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a, as the power table's
+  for (double x : power_by_id)
+    for (std::size_t b = 0; b < sizeof x; ++b)
+      h = (h ^ reinterpret_cast<const unsigned char*>(&x)[b]) * 1099511628211ull;
+  fingerprint["fuel.pebble_power_hash"] = h;
+  // Through text, as it is stored (the fingerprint is compared with one read back).
+  fingerprint = nlohmann::json::parse(fingerprint.dump());
+}
+
 std::string fingerprint_differences(const nlohmann::json& checkpoint, const nlohmann::json& now) {
   std::vector<std::string> keys;
   for (const auto& [key, value] : checkpoint.items()) keys.push_back(key);
@@ -347,6 +358,10 @@ Checkpoint::Checkpoint(const io::DemCase& dem, const fluid::FluidSettings& fluid
       pebble_(dem.pebble),
       case_path_(std::move(case_path)),
       fingerprint_(physics_fingerprint(dem, fluid, coupling)) {}
+
+void Checkpoint::set_pebble_power(const std::vector<double>& power_by_id) {
+  add_pebble_power(fingerprint_, power_by_id);
+}
 
 void Checkpoint::write(const fs::path& dir, const dem::DemSystem& sys, const coupling::Coupler& cp,
                        const RunState& st) const {

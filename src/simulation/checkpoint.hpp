@@ -46,6 +46,11 @@ struct RunState {
 nlohmann::json physics_fingerprint(const io::DemCase& dem, const fluid::FluidSettings& fluid,
                                    const io::CouplingConfig& coupling);
 
+/// The fingerprint entry of a `[fuel] pebble_power` file: "fuel.pebble_power_hash", FNV-1a over
+/// the power of every pebble by id as the coolant gets them (after normalisation), so a restart
+/// with another file (or none, or one where it had none) is refused. Nothing without a file.
+void add_pebble_power(nlohmann::json& fingerprint, const std::vector<double>& power_by_id);
+
 /// "key: checkpoint A, case B" for every key where two fingerprints differ ("" when equal).
 std::string fingerprint_differences(const nlohmann::json& checkpoint, const nlohmann::json& now);
 
@@ -56,6 +61,8 @@ class Checkpoint {
              const io::CouplingConfig& coupling, std::string case_path);
 
   const nlohmann::json& fingerprint() const { return fingerprint_; }
+  /// add_pebble_power on this case's fingerprint (before any write or read).
+  void set_pebble_power(const std::vector<double>& power_by_id);
 
   /// Writes checkpoint.dem, checkpoint.coupling, then checkpoint.json into `dir` (each file
   /// atomically, by rename).

@@ -99,8 +99,11 @@ class CoupledRun {
     if (k.fuel.enabled)
       fuel_ = std::make_unique<FuelTemperatures>(k.fuel.settings, schedule_.transient(),
                                                  k.fuel.pebble_power, k.fluid.power.total_power);
-    if (fuel_ && !k.fuel.pebble_power.empty())  // the coolant gets the pebbles' own powers
-      coupler_.set_pebble_power(fuel_->listed_power_by_id(k.dem.pebble_count));
+    if (fuel_ && !k.fuel.pebble_power.empty()) {  // the coolant gets the pebbles' own powers
+      const std::vector<double> by_id = fuel_->listed_power_by_id(k.dem.pebble_count);
+      coupler_.set_pebble_power(by_id);
+      checkpoint_.set_pebble_power(by_id);  // a restart needs the same powers
+    }
   }
 
   /// 1. A restart reads its checkpoint (before anything is written).

@@ -408,6 +408,13 @@ TEST_F(Checkpoints, FilesOfDifferentCheckpointsAreCorrupt) {
 }
 
 TEST_F(Checkpoints, ARestartWithAnEditedCaseIsRefusedNamingEveryKeyThatDiffers) {
+  auto pebble_power_file = [&] {
+    const fs::path path = base_ / "pebble_power.csv";
+    std::ofstream os(path);
+    os << "id,power_w\n";
+    for (int id = 0; id < 480; ++id) os << id << ",600\n";
+    return path.string();
+  };
   struct Edit {
     const char* label;
     std::vector<std::pair<std::string, std::string>> replace;
@@ -441,6 +448,10 @@ TEST_F(Checkpoints, ARestartWithAnEditedCaseIsRefusedNamingEveryKeyThatDiffers) 
        {{"exchange_interval = 400", "exchange_interval = 500"}},
        "",
        {"coupling.exchange_interval: checkpoint 400, case 500"}},
+      {"pebble power file",  // the coolant's power (a file of 600 W for every pebble)
+       {},
+       "\n[fuel]\npebble_power = \"" + pebble_power_file() + "\"\n",
+       {"fuel.pebble_power_hash: checkpoint (absent), case "}},
   };
   for (const auto& edit : edits) {
     const fs::path out = base_ / "edited";
