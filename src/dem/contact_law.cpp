@@ -31,6 +31,11 @@ const NamedChoices<FrictionCap>& friction_caps() {
       "friction cap", {{FrictionCap::spring, "spring"}, {FrictionCap::total, "total"}}};
   return c;
 }
+const NamedChoices<KindPairRule>& kind_pair_rules() {
+  static const NamedChoices<KindPairRule> c{
+      "kind pair rule", {{KindPairRule::mean, "mean"}, {KindPairRule::minimum, "minimum"}}};
+  return c;
+}
 const std::vector<std::string>& damping_model_names() {
   return damping_models().names();
 }

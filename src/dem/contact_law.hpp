@@ -31,6 +31,11 @@ namespace pebsim::dem {
 enum class DampingModel { restitution, liggghts };
 enum class TangentialModel { stiffness_ratio, mindlin };
 enum class FrictionCap { spring, total };
+/// How an unlike pair of pebble kinds a, b gets its restitution and friction from the kinds' own
+/// (docs/dem.md, "Pebble kinds"): the arithmetic mean (Project Chrono's composite DEM material,
+/// ChMaterialSurfaceDEM::CompositeMaterial) or the smaller one (Yade's friction angle,
+/// Ip2_FrictMat_FrictMat_FrictPhys). LIGGGHTS instead takes a per-pair matrix from the user.
+enum class KindPairRule { mean, minimum };
 
 /// Elastic constants of one material.
 struct Material {
@@ -79,6 +84,12 @@ inline double wall_contact_temperature(double ti) {
 const NamedChoices<DampingModel>& damping_models();
 const NamedChoices<TangentialModel>& tangential_models();
 const NamedChoices<FrictionCap>& friction_caps();
+const NamedChoices<KindPairRule>& kind_pair_rules();
+/// The pair value of two kinds' values under `rule` (a == b gives a).
+inline double kind_pair_value(KindPairRule rule, double a, double b) {
+  if (a == b) return a;
+  return rule == KindPairRule::mean ? 0.5 * (a + b) : (a < b ? a : b);
+}
 /// Valid names, for case-file parsing and error messages.
 const std::vector<std::string>& damping_model_names();
 const std::vector<std::string>& tangential_model_names();

@@ -37,7 +37,7 @@ Energy DemSystem::energy() const {
   const auto& hist = list_.history();
   for_each_touching_pair(
       P, list_, [&](std::size_t i, std::uint32_t j, std::uint32_t k, const ContactKinematics& c) {
-        const ContactLaw& law = pair_law(P.kind[i], P.kind[j]);  // pebble_law_ with one material
+        const ContactLaw& law = pair_law(P.kind[i], P.kind[j]);  // pebble_law_ with one law
         e.elastic += law.normal_energy(c.effective_radius, c.overlap);
         e.elastic += law.tangential_energy(c.effective_radius, c.overlap, hist[k]);
       });
@@ -70,7 +70,9 @@ ContactStats DemSystem::contact_stats() const {
   s.coordination.assign(P.size(), 0);
   for_each_touching_pair(
       P, list_, [&](std::size_t i, std::uint32_t j, std::uint32_t, const ContactKinematics& c) {
-        mu.add(pebble_friction(pair_contact_temperature(temperature(i), temperature(j))));
+        mu.add(pebble_law_.friction_tabled
+                   ? pebble_friction(pair_contact_temperature(temperature(i), temperature(j)))
+                   : pair_law(P.kind[i], P.kind[j]).friction);
         ++s.pair_contacts;
         ++s.coordination[i];
         ++s.coordination[j];
@@ -80,7 +82,8 @@ ContactStats DemSystem::contact_stats() const {
   for (std::size_t i = 0; i < P.size(); ++i)
     cavity_.for_each_contact(P.position[i], P.radius[i], [&](const geometry::WallContact& c) {
       ++s.wall_contacts;
-      mu.add(wall_friction(wall_contact_temperature(temperature(i))));
+      mu.add(wall_law_.friction_tabled ? wall_friction(wall_contact_temperature(temperature(i)))
+                                       : kind_wall_law(P.kind[i]).friction);
       s.max_overlap_over_radius = std::max(s.max_overlap_over_radius, c.overlap / P.radius[i]);
     });
   s.mean_coordination = P.size() ? 2.0 * static_cast<double>(s.pair_contacts) / P.size() : 0.0;
@@ -105,7 +108,7 @@ WallLoads DemSystem::wall_loads() const {
       for (int q = 0; q < max_wall_contacts; ++q)
         if (wall_feature_[i * max_wall_contacts + q] == c.feature)
           history = wall_history_[i * max_wall_contacts + q];
-      ContactLaw law = wall_law_;
+      ContactLaw law = kind_wall_law(P.kind[i]);
       if (law.friction_tabled)
         law.friction = wall_friction(wall_contact_temperature(temperature_[i]));
       const Vec3 on_wall =

@@ -50,7 +50,7 @@ void DemSystem::evaluate_wall_hits(WallBlock& hits) const {
     // A contact without a slot (a fifth simultaneous one) starts its spring afresh.
     const Vec3 h = hits.slot[q] >= 0 ? wall_history_[hits.slot[q]] : Vec3{};
     ContactLaw tabled_law;  // with a friction table: mu at this contact's temperature
-    const ContactLaw* law = mixed_materials_ ? &wall_laws_[P.kind[i]] : &wall_law_;
+    const ContactLaw* law = per_kind_laws_ ? &wall_laws_[P.kind[i]] : &wall_law_;
     if (wall_law_.friction_tabled) {
       tabled_law = *law;
       tabled_law.friction = wall_friction_(wall_contact_temperature(temperature_[i]));
@@ -299,7 +299,7 @@ void DemSystem::scalar_pairs(SweepThread& s, std::size_t i0, std::size_t i1) {
       }
       ++next_touching;
       const std::uint32_t j = nbr[k];
-      if constexpr (mixed)  // kinds of their own materials: the pair's E*, G* (then mu)
+      if constexpr (mixed)  // kinds of their own laws: the pair's E*, G*, e, mu (then mu(T))
         law = laws[kind[i] * kinds + kind[j]];
       if constexpr (tabled)
         law.friction = pebble_friction_(pair_contact_temperature(temp[i], temp[j]));
@@ -321,9 +321,9 @@ void DemSystem::scalar_sweep(SweepThread& s) {
   constexpr std::size_t block_pebbles = 64;
   for (std::size_t i0 = s.first; i0 < s.last; i0 += block_pebbles) {
     const std::size_t i1 = std::min(s.last, i0 + block_pebbles);
-    if (mixed_materials_ && pebble_law_.friction_tabled)
+    if (per_kind_laws_ && pebble_law_.friction_tabled)
       scalar_pairs<true, true>(s, i0, i1);
-    else if (mixed_materials_)
+    else if (per_kind_laws_)
       scalar_pairs<false, true>(s, i0, i1);
     else if (pebble_law_.friction_tabled)
       scalar_pairs<true, false>(s, i0, i1);

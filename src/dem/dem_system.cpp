@@ -55,35 +55,62 @@ DemSystem::DemSystem(geometry::Cavity cavity, DemSettings settings, ParticleSet 
 
 void DemSystem::set_up_kinds() {
   const auto& m = settings_.kind_materials;
-  kinds_ = std::max<int>(1, static_cast<int>(m.size()));
-  if (m.size() > 255) throw std::invalid_argument("DemSystem: at most 255 pebble kinds");
-  mixed_materials_ = false;
-  for (const Material& k : m)
-    mixed_materials_ |= k.youngs_modulus != m[0].youngs_modulus ||
-                        k.poisson_ratio != m[0].poisson_ratio ||
-                        k.youngs_modulus != settings_.pebble_material.youngs_modulus ||
-                        k.poisson_ratio != settings_.pebble_material.poisson_ratio;
+  const auto& c = settings_.kind_contacts;
+  if (!m.empty() && !c.empty() && m.size() != c.size())
+    throw std::invalid_argument("DemSystem: kind_materials and kind_contacts differ in length");
+  kinds_ = std::max<int>(1, static_cast<int>(std::max(m.size(), c.size())));
+  if (kinds_ > 255) throw std::invalid_argument("DemSystem: at most 255 pebble kinds");
   for (std::uint8_t& k : particles_.kind)
     if (k >= kinds_) throw std::invalid_argument("DemSystem: a pebble's kind is not a kind");
-  if (!mixed_materials_) return;
+  // Per-kind laws only where some kind's law differs from the single one: otherwise the single
+  // laws (and the vector kernel) run exactly as without kinds.
+  const Material& pm = settings_.pebble_material;
+  const ContactSettings &pc = settings_.pebble_contact, &wc = settings_.wall_contact;
+  per_kind_laws_ = false;
+  for (const Material& k : m)
+    per_kind_laws_ |= k.youngs_modulus != pm.youngs_modulus || k.poisson_ratio != pm.poisson_ratio;
+  for (const KindContact& k : c)
+    per_kind_laws_ |= k.restitution != pc.restitution || k.friction != pc.friction ||
+                      k.wall_restitution != wc.restitution || k.wall_friction != wc.friction;
+  if (!per_kind_laws_) return;
   pair_laws_.clear(), wall_laws_.clear();
+  auto material = [&](int a) { return m.empty() ? pm : m[a]; };
   for (int a = 0; a < kinds_; ++a) {
     for (int b = 0; b < kinds_; ++b)
-      pair_laws_.push_back(ContactLaw::make(m[a], m[b], settings_.pebble_contact));
-    wall_laws_.push_back(ContactLaw::make(m[a], settings_.wall_material, settings_.wall_contact));
+      pair_laws_.push_back(ContactLaw::make(material(a), material(b), kind_pair_settings(a, b)));
+    wall_laws_.push_back(
+        ContactLaw::make(material(a), settings_.wall_material, kind_wall_settings(a)));
   }
 }
 
+ContactSettings DemSystem::kind_pair_settings(int a, int b) const {
+  ContactSettings s = settings_.pebble_contact;
+  const auto& c = settings_.kind_contacts;
+  if (c.empty()) return s;
+  const KindPairRule rule = settings_.kind_pair_rule;
+  s.restitution = kind_pair_value(rule, c[a].restitution, c[b].restitution);
+  s.friction = kind_pair_value(rule, c[a].friction, c[b].friction);
+  return s;
+}
+
+ContactSettings DemSystem::kind_wall_settings(int a) const {
+  ContactSettings s = settings_.wall_contact;
+  if (settings_.kind_contacts.empty()) return s;
+  s.restitution = settings_.kind_contacts[a].wall_restitution;
+  s.friction = settings_.kind_contacts[a].wall_friction;
+  return s;
+}
+
 const ContactLaw& DemSystem::pair_law(int a, int b) const {
-  return mixed_materials_ ? pair_laws_[a * kinds_ + b] : pebble_law_;
+  return per_kind_laws_ ? pair_laws_[a * kinds_ + b] : pebble_law_;
 }
 const ContactLaw& DemSystem::kind_wall_law(int a) const {
-  return mixed_materials_ ? wall_laws_[a] : wall_law_;
+  return per_kind_laws_ ? wall_laws_[a] : wall_law_;
 }
 
 double DemSystem::rayleigh_of(double r_min, double rho_max) const {
   double step = rayleigh_time_step(r_min, rho_max, settings_.pebble_material);
-  if (mixed_materials_)
+  if (per_kind_laws_)
     for (const Material& m : settings_.kind_materials)
       step = std::min(step, rayleigh_time_step(r_min, rho_max, m));
   return step;
@@ -280,10 +307,9 @@ void DemSystem::find_wall_candidates() {
 
 SimdTarget DemSystem::simd_target() const {
   // The vector kernel has the spring-only Coulomb cap and constant friction: the total cap and a
-  // friction table run the scalar loop.
-  // friction table run the scalar loop; so do kinds of different contact materials (the vector
+  // friction table run the scalar loop; so do kinds of different contact laws (the vector
   // kernel holds one law).
-  if (pebble_law_.cap_total || wall_law_.cap_total || friction_tabled() || mixed_materials_)
+  if (pebble_law_.cap_total || wall_law_.cap_total || friction_tabled() || per_kind_laws_)
     return SimdTarget::scalar;
   return resolve_simd_target(settings_.simd);
 }

@@ -21,6 +21,14 @@
 
 namespace pebsim::dem {
 
+/// One pebble kind's contact coefficients (DemSettings::kind_contacts).
+struct KindContact {
+  double restitution = 0.5;       ///< e against its own kind
+  double friction = 0.2;          ///< mu against its own kind
+  double wall_restitution = 0.5;  ///< e against the walls
+  double wall_friction = 0.2;     ///< mu against the walls
+};
+
 struct DemSettings {
   Material pebble_material;
   Material wall_material;
@@ -42,9 +50,16 @@ struct DemSettings {
   /// Pebble kinds with their own contact material (docs/dem.md, "Pebble kinds"): kind k's
   /// Young's modulus and Poisson ratio (ParticleSet::kind indexes it); empty: every pebble is
   /// of pebble_material. A pair of kinds a, b contacts with E*, G* of the two materials
-  /// (ContactLaw::make(a, b)); restitution and friction stay those of pebble_contact /
-  /// wall_contact. Kinds that differ in material run the scalar loop (simd_target).
+  /// (ContactLaw::make(a, b)). Kinds whose laws differ (material, restitution or friction) run
+  /// the scalar loop (simd_target).
   std::vector<Material> kind_materials;
+  /// Kind k's restitution and friction (empty: those of pebble_contact / wall_contact for every
+  /// kind): against a pebble of its own kind, and against the walls. An unlike pair a, b takes
+  /// kind_pair_value(kind_pair_rule, ...) of the two kinds' values; its damping coefficient
+  /// follows from that restitution (with the pair's m* in the dashpot), its wall contact from
+  /// the kind's wall values.
+  std::vector<KindContact> kind_contacts;
+  KindPairRule kind_pair_rule = KindPairRule::mean;
   /// The kinds' number fractions and the seed of the draw (draw_kind): a restored pebble's kind
   /// is drawn again from its id (the checkpoint holds no kinds).
   std::vector<double> kind_fractions;
@@ -137,8 +152,9 @@ class DemSystem {
   /// (pebble_law() / wall_law() when the kinds share one material).
   const ContactLaw& pair_law(int a, int b) const;
   const ContactLaw& kind_wall_law(int a) const;
-  /// Whether the kinds differ in contact material (then the loops are scalar).
-  bool mixed_materials() const { return mixed_materials_; }
+  /// Whether the kinds' contact laws differ (material, restitution or friction): then the loops
+  /// are scalar and take each contact's law from the kinds x kinds table.
+  bool per_kind_laws() const { return per_kind_laws_; }
   double time_step() const { return settings_.time_step; }
   double rayleigh_step() const { return rayleigh_step_; }
   /// True when the pair loop runs the vector kernel.
@@ -250,17 +266,21 @@ class DemSystem {
   /// The Rayleigh step of the smallest radius and largest density with the softest-shear
   /// material (pebble_material, or the smallest over kind_materials) [s].
   double rayleigh_of(double r_min, double rho_max) const;
-  /// The per-kind laws (mixed_materials_); checks the pebbles' kinds.
+  /// The per-kind laws (per_kind_laws_); checks the pebbles' kinds.
   void set_up_kinds();
+  /// The contact settings of a kinds a, b pair and of kind a at a wall (settings_'s with the
+  /// kinds' restitution and friction).
+  ContactSettings kind_pair_settings(int a, int b) const;
+  ContactSettings kind_wall_settings(int a) const;
 
   geometry::Cavity cavity_;
   DemSettings settings_;
   ParticleSet particles_;
   ContactLaw pebble_law_, wall_law_;
-  bool mixed_materials_ = false;
+  bool per_kind_laws_ = false;
   int kinds_ = 1;
-  std::vector<ContactLaw> pair_laws_;              // kinds_ x kinds_ (mixed_materials_ only)
-  std::vector<ContactLaw> wall_laws_;              // per kind (mixed_materials_ only)
+  std::vector<ContactLaw> pair_laws_;              // kinds_ x kinds_ (per_kind_laws_ only)
+  std::vector<ContactLaw> wall_laws_;              // per kind (per_kind_laws_ only)
   FrictionTable pebble_friction_, wall_friction_;  // empty: constant friction
   std::vector<double> temperature_;                // per pebble, only with a friction table [K]
   double rayleigh_step_ = 0.0;

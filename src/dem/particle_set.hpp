@@ -22,8 +22,8 @@ struct ParticleSet {
   std::vector<double> mass;            ///< derived: density * volume [kg]
   std::vector<double> inv_mass;        ///< 1 / mass
   std::vector<double> inv_inertia;     ///< 1 / (2/5 m r^2), solid sphere
-  /// The pebble's kind: index into DemSettings::kind_materials (its contact material) and the
-  /// case's kinds (0 with one kind). Derived from the id (draw_kind), so not checkpointed.
+  /// The pebble's kind: index into DemSettings::kind_materials / kind_contacts (its contact law)
+  /// and the case's kinds (0 with one kind). Derived from the id (draw_kind), so not checkpointed.
   std::vector<std::uint8_t> kind;
 
   std::size_t size() const { return position.size(); }

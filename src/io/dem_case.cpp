@@ -103,8 +103,6 @@ void check_size(const DemCase& c, const Table& pebbles) {
 
 namespace {
 
-void read_kinds(const Table& pebbles, bool from_file, DemCase& c);
-
 /// [pebbles] and the materials of [pebbles] and [walls].
 void read_pebbles(const Table& root, const Table& pebbles, bool from_file, DemCase& c) {
   c.pebble_count = from_file ? pebbles.integer("count", 0, Range::non_negative())
@@ -114,7 +112,34 @@ void read_pebbles(const Table& root, const Table& pebbles, bool from_file, DemCa
   c.pebble.density = pebbles.number("density", 1857.0, bounds::density);
   c.dem.pebble_material = read_material(pebbles, dem::Material{});
   c.dem.wall_material = read_material(root.table("walls"), c.dem.pebble_material);
-  read_kinds(pebbles, from_file, c);
+}
+
+/// Kind `t`'s restitution and friction, against its own kind and the walls; a constant friction
+/// where [dem.contact] / [dem.wall_contact] give a friction_table is refused.
+dem::KindContact read_kind_contact(const Table& t, const dem::DemSettings& d) {
+  const Range e_range{0.0, 1.0, false, true};
+  dem::KindContact k;
+  k.restitution = t.number("restitution", d.pebble_contact.restitution, e_range);
+  k.friction = t.number("friction", d.pebble_contact.friction, Range::non_negative());
+  k.wall_restitution = t.number("wall_restitution", d.wall_contact.restitution, e_range);
+  k.wall_friction = t.number("wall_friction", d.wall_contact.friction, Range::non_negative());
+  if (t.has("friction") && !d.pebble_contact.friction_table.empty())
+    t.fail_key("friction",
+               "a kind's constant friction cannot join the [dem.contact] friction_table; leave "
+               "one of them out");
+  if (t.has("wall_friction") && !d.wall_contact.friction_table.empty())
+    t.fail_key("wall_friction",
+               "a kind's constant wall friction cannot join the [dem.wall_contact] "
+               "friction_table; leave one of them out");
+  return k;
+}
+
+/// The kinds' contact coefficients, after [dem] (they default to [dem.contact]'s and
+/// [dem.wall_contact]'s).
+void read_kind_contacts(const Table& pebbles, DemCase& c) {
+  for (std::size_t k = 0; k < c.kind_names.size(); ++k)
+    c.dem.kind_contacts.push_back(
+        read_kind_contact(pebbles.table(fmt::format("kind{}", k + 1)), c.dem));
 }
 
 /// [pebbles.kind1], [pebbles.kind2], ...: kinds with their own DEM radius, density and contact
@@ -189,6 +214,8 @@ void read_dem(const Table& d, DemCase& c) {
                                         dem::default_time_step_fraction * rayleigh));
   c.dem.pebble_contact = read_contact(d.table("contact"), dem::ContactSettings{});
   c.dem.wall_contact = read_contact(d.table("wall_contact"), c.dem.pebble_contact);
+  c.dem.kind_pair_rule =
+      d.table("contact").choice("kind_pair_rule", dem::kind_pair_rules(), c.dem.kind_pair_rule);
   const bool tabled =
       !c.dem.pebble_contact.friction_table.empty() || !c.dem.wall_contact.friction_table.empty();
   c.dem.temperature = d.number("temperature", 0.0, Range::positive());
@@ -326,7 +353,9 @@ DemCase read_dem_case(const CaseFile& file) {
   const Table pebbles = root.table("pebbles"), d = root.table("dem");
   const bool from_file = d.table("insertion").string("method", "random") == "file";
   read_pebbles(root, pebbles, from_file, c);
+  read_kinds(pebbles, from_file, c);  // before [dem]'s time step: it takes the kinds' radii
   read_dem(d, c);
+  read_kind_contacts(pebbles, c);
   read_insertion(d.table("insertion"), pebbles, from_file, c);
   read_settle(d, d.table("settle"), c);
   const Table b = root.table("buoyancy");
@@ -364,6 +393,26 @@ std::string contact_toml(const char* table, const dem::ContactSettings& s) {
       table, damping_name(s.damping), tangential_name(s.tangential), s.restitution,
       friction_toml(s), s.stiffness_ratio, dem::friction_caps().name(s.friction_cap));
 }
+/// kind_seed and the [pebbles.kindN] tables (none without kinds).
+std::string kinds_toml(const DemCase& c) {
+  if (c.kind_names.empty()) return "";
+  std::string o = fmt::format("kind_seed = {}\n", c.pebble.kind_seed);
+  for (std::size_t k = 0; k < c.kind_names.size(); ++k) {
+    const auto& m = c.dem.kind_materials[k];
+    const auto& e = c.dem.kind_contacts[k];
+    o += fmt::format(
+        "\n[pebbles.kind{}]\nname = \"{}\"\nfraction = {}\nradius = {}\ndensity = {}\n"
+        "youngs_modulus = {}\npoisson_ratio = {}\nrestitution = {}\nwall_restitution = {}\n",
+        k + 1, c.kind_names[k], c.pebble.fractions[k], c.pebble.kinds[k].radius,
+        c.pebble.kinds[k].density, m.youngs_modulus, m.poisson_ratio, e.restitution,
+        e.wall_restitution);
+    if (c.dem.pebble_contact.friction_table.empty())
+      o += fmt::format("friction = {}\n", e.friction);
+    if (c.dem.wall_contact.friction_table.empty())
+      o += fmt::format("wall_friction = {}\n", e.wall_friction);
+  }
+  return o;
+}
 }  // namespace
 
 std::string resolved_toml(const DemCase& c) {
@@ -384,6 +433,7 @@ std::string resolved_toml(const DemCase& c) {
       "{}\npoisson_ratio = {}\n",
       c.pebble_count, c.pebble.radius, c.pebble.radius_spread, c.pebble.density,
       c.dem.pebble_material.youngs_modulus, c.dem.pebble_material.poisson_ratio);
+  o += kinds_toml(c);
   o += fmt::format("\n[walls]\nyoungs_modulus = {}\npoisson_ratio = {}\n",
                    c.dem.wall_material.youngs_modulus, c.dem.wall_material.poisson_ratio);
   o += fmt::format(
@@ -394,6 +444,9 @@ std::string resolved_toml(const DemCase& c) {
       c.dem.sort_interval, dem::simd_target_name(c.dem.simd));
   if (c.dem.temperature > 0.0) o += fmt::format("temperature = {}\n", c.dem.temperature);
   o += contact_toml("dem.contact", c.dem.pebble_contact);
+  if (!c.kind_names.empty())
+    o +=
+        fmt::format("kind_pair_rule = \"{}\"\n", dem::kind_pair_rules().name(c.dem.kind_pair_rule));
   o += contact_toml("dem.wall_contact", c.dem.wall_contact);
   o += fmt::format(
       "\n[dem.insertion]\nmethod = \"{}\"\nfile = \"{}\"\nz_min = {}\nz_max = {}\ninitial_speed = "

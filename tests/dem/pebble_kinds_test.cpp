@@ -82,7 +82,7 @@ TEST(PebbleKinds, AnUnlikePairGetsTheHertzForceOfItsMixedMaterial) {
   p.add(0, {0.0, 0.0, 1.0}, r1, rho1, {0.5 * v, 0.0, 0.0}, 0);
   p.add(1, {r1 + r2 - delta, 0.0, 1.0}, r2, rho2, {-0.5 * v, 0.0, 0.0}, 1);
   DemSystem sys(pebsim::testing::big_box(), s, p);
-  EXPECT_TRUE(sys.mixed_materials());
+  EXPECT_TRUE(sys.per_kind_laws());
   EXPECT_EQ(sys.simd_target(), SimdTarget::scalar);  // the vector kernel holds one law
   const double E = 1.0 / ((1 - 0.3 * 0.3) / 1e9 + (1 - 0.2 * 0.2) / 1e10);
   EXPECT_NEAR(sys.pair_law(0, 1).effective_modulus, E, 1e-12 * E);
@@ -109,6 +109,6 @@ TEST(PebbleKinds, KindsOfOneMaterialKeepTheOneLaw) {
   s.kind_materials = {s.pebble_material, s.pebble_material};
   s.kind_fractions = {0.5, 0.5};
   DemSystem sys(pebsim::testing::big_box(), s, {});
-  EXPECT_FALSE(sys.mixed_materials());
+  EXPECT_FALSE(sys.per_kind_laws());
   EXPECT_EQ(&sys.pair_law(0, 1), &sys.pebble_law());
 }

@@ -1,0 +1,78 @@
+// The [pebbles.kindN] keys of a DEM case: per-kind restitution and friction with their defaults
+// and errors, and the bed-fit checks with the kinds' radii (docs/case-file.md).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "../support/test_cases.hpp"
+#include "core/error.hpp"
+#include "io/dem_case.hpp"
+
+using namespace pebsim;
+
+namespace {
+io::DemCase read(const std::string& extra) {
+  return io::read_dem_case(
+      io::CaseFile::from_string(std::string(pebsim::testing::tiny_dem_case) + extra, "kinds.toml"));
+}
+
+std::string error_of(const std::string& extra) {
+  try {
+    read(extra);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const char* const two_kinds =
+    "[pebbles.kind1]\nname = \"fuel\"\nfraction = 0.5\n"
+    "[pebbles.kind2]\nname = \"graphite\"\nfraction = 0.5\n";
+}  // namespace
+
+TEST(DemKindsCase, KindContactsDefaultToTheSingleKindsValues) {
+  const io::DemCase c =
+      read(std::string("[dem.contact]\nrestitution = 0.4\nfriction = 0.3\n[dem.wall_contact]\n"
+                       "restitution = 0.7\nfriction = 0.25\n") +
+           two_kinds +
+           "restitution = 0.9\nfriction = 0.5\nwall_restitution = 0.6\n"
+           "wall_friction = 0.1\n");
+  ASSERT_EQ(c.dem.kind_contacts.size(), 2u);
+  const auto& a = c.dem.kind_contacts[0];
+  EXPECT_EQ(a.restitution, 0.4);
+  EXPECT_EQ(a.friction, 0.3);
+  EXPECT_EQ(a.wall_restitution, 0.7);
+  EXPECT_EQ(a.wall_friction, 0.25);
+  const auto& b = c.dem.kind_contacts[1];
+  EXPECT_EQ(b.restitution, 0.9);
+  EXPECT_EQ(b.friction, 0.5);
+  EXPECT_EQ(b.wall_restitution, 0.6);
+  EXPECT_EQ(b.wall_friction, 0.1);
+  EXPECT_EQ(c.dem.kind_pair_rule, dem::KindPairRule::mean);
+  EXPECT_EQ(read(std::string("[dem.contact]\nkind_pair_rule = \"minimum\"\n") + two_kinds)
+                .dem.kind_pair_rule,
+            dem::KindPairRule::minimum);
+  EXPECT_TRUE(read("").dem.kind_contacts.empty());  // no kinds: nothing per kind
+  // The resolved TOML carries the kinds and reads back to the same values.
+  const io::DemCase r =
+      io::read_dem_case(io::CaseFile::from_string(io::resolved_toml(c), "resolved.toml"));
+  ASSERT_EQ(r.kind_names.size(), 2u);
+  EXPECT_EQ(r.kind_names[1], "graphite");
+  EXPECT_EQ(r.dem.kind_contacts[1].wall_friction, 0.1);
+  EXPECT_EQ(r.dem.kind_contacts[0].restitution, 0.4);
+}
+
+TEST(DemKindsCase, BadKindContactsNameTheKey) {
+  const std::string e1 = error_of(std::string(two_kinds) + "restitution = 0.0\n");
+  EXPECT_NE(e1.find("[pebbles.kind2] restitution"), std::string::npos) << e1;
+  const std::string e2 = error_of(std::string(two_kinds) + "wall_friction = -0.1\n");
+  EXPECT_NE(e2.find("[pebbles.kind2] wall_friction"), std::string::npos) << e2;
+  const std::string e3 = error_of(std::string("[dem]\ntemperature = 600.0\n[dem.contact]\n"
+                                              "friction_table = [[300.0, 0.5]]\n") +
+                                  two_kinds + "friction = 0.3\n");
+  EXPECT_NE(e3.find("[pebbles.kind2] friction"), std::string::npos) << e3;
+  EXPECT_NE(e3.find("friction_table"), std::string::npos) << e3;
+  const std::string e4 =
+      error_of(std::string("[dem.contact]\nkind_pair_rule = \"max\"\n") + two_kinds);
+  EXPECT_NE(e4.find("kind_pair_rule"), std::string::npos) << e4;
+}
