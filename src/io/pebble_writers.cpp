@@ -60,6 +60,8 @@ void write_pebbles_vtp(const std::string& path, const dem::ParticleSet& p,
     vtk.array("max_kernel_temperature", f.max_kernel_temperature);
     vtk.array("power", f.power);
     vtk.array("kind", std::vector<std::int32_t>(f.kind_index.begin(), f.kind_index.end()));
+  } else if (extra.kind_names && !extra.kind_names->empty() && p.kind.size() == n) {
+    vtk.array("kind", std::vector<std::int32_t>(p.kind.begin(), p.kind.end()));
   }
   vtk.close("PointData");
   vtk.close("Piece");
@@ -68,8 +70,11 @@ void write_pebbles_vtp(const std::string& path, const dem::ParticleSet& p,
 }
 
 void write_pebbles_csv(const std::string& path, const dem::ParticleSet& p,
-                       const std::vector<double>& temperature, const PebbleFuelColumns* fuel) {
+                       const std::vector<double>& temperature, const PebbleFuelColumns* fuel,
+                       const std::vector<std::string>* kind_names) {
   if (fuel && fuel->power.size() != p.size()) fuel = nullptr;
+  // DEM kinds: the kind's name, only where kinds are given (one-kind files keep their columns).
+  const bool dem_kinds = !fuel && kind_names && !kind_names->empty() && p.kind.size() == p.size();
   std::vector<std::size_t> order(p.size());
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(),
@@ -81,6 +86,7 @@ void write_pebbles_csv(const std::string& path, const dem::ParticleSet& p,
     if (fuel)
       os << ",surface_temperature_k,centre_temperature_k,max_fuel_temperature_k,"
             "max_kernel_temperature_k,power_w,kind";
+    if (dem_kinds) os << ",kind";
     os << '\n';
     for (std::size_t i : order) {
       const Vec3 &x = p.position[i], &v = p.velocity[i];
@@ -91,6 +97,7 @@ void write_pebbles_csv(const std::string& path, const dem::ParticleSet& p,
         os << fmt::format(",{:.6f},{:.6f},{:.6f},{:.6f},{:.6g},{}", fuel->surface_temperature[i],
                           fuel->centre_temperature[i], fuel->max_fuel_temperature[i],
                           fuel->max_kernel_temperature[i], fuel->power[i], fuel->kind[i]);
+      if (dem_kinds) os << ',' << kind_names->at(p.kind[i]);
       os << '\n';
     }
   }

@@ -28,20 +28,26 @@ struct PebbleExtras {
   std::vector<int> coordination;    ///< pebble-pebble contacts
   std::vector<double> temperature;  ///< surface temperature [K]
   const PebbleFuelColumns* fuel = nullptr;
+  /// A DEM run's kind names ([pebbles.kindN] name, indexed by ParticleSet::kind); empty or null:
+  /// one kind, no `kind` array (with `fuel`, the fuel's kinds are written instead).
+  const std::vector<std::string>* kind_names = nullptr;
 };
 
 /// One .vtp file: points at pebble centres with id, radius, velocity, angular_velocity, force,
-/// coordination and temperature (when given) as point data, in `format`.
+/// coordination and temperature (when given) as point data, in `format`; `kind` (the kind's
+/// index) with fuel columns or DEM kinds.
 void write_pebbles_vtp(const std::string& path, const dem::ParticleSet& p,
                        const PebbleExtras& extra, VtkFormat format);
 
 /// SPEC section 5: id,x_m,y_m,z_m,radius_m,vx_m_s,vy_m_s,vz_m_s,temperature_k (sorted by id;
 /// temperature empty when there is no thermal field); with `fuel`, followed by
 /// surface_temperature_k,centre_temperature_k,max_fuel_temperature_k,max_kernel_temperature_k,
-/// power_w,kind.
+/// power_w,kind; without `fuel` but with DEM kinds (`kind_names` not empty), followed by kind
+/// (the name of ParticleSet::kind).
 void write_pebbles_csv(const std::string& path, const dem::ParticleSet& p,
                        const std::vector<double>& temperature,
-                       const PebbleFuelColumns* fuel = nullptr);
+                       const PebbleFuelColumns* fuel = nullptr,
+                       const std::vector<std::string>* kind_names = nullptr);
 
 /// Reads a pebbles.csv (the columns above; temperature and velocities may be empty) into a
 /// particle set of the given density. Throws naming the file and line on malformed rows.

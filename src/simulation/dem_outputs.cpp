@@ -2,15 +2,19 @@
 
 #include <fmt/format.h>
 
+#include <utility>
+
 #include "core/error.hpp"
 #include "dem/porosity_profile.hpp"
 #include "io/neutronics_io.hpp"
 
 namespace pebsim::simulation {
 
-DemOutputs::DemOutputs(io::OutputFolder& folder, const io::OutputConfig& cfg)
+DemOutputs::DemOutputs(io::OutputFolder& folder, const io::OutputConfig& cfg,
+                       std::vector<std::string> kind_names)
     : folder_(folder),
       cfg_(cfg),
+      kind_names_(std::move(kind_names)),
       series_(folder.file("pebbles.pvd")),
       log_(folder.file("dem_log.csv"), dem_log_header) {}
 
@@ -29,9 +33,17 @@ void DemOutputs::vtk(const dem::DemSystem& sys, const std::vector<double>& tempe
   extra.coordination = sys.contact_stats().coordination;
   extra.temperature = temperature;
   extra.fuel = fuel;
+  extra.kind_names = &kind_names_;
   io::write_pebbles_vtp(folder_.file(name), sys.particles(), extra, cfg_.vtk_format);
   series_.add(sys.time(), name);
   last_vtk_time_ = sys.time();
+}
+
+std::vector<std::string> DemOutputs::kind_per_pebble(const dem::DemSystem& sys) const {
+  std::vector<std::string> kind;
+  if (kind_names_.empty()) return kind;  // one kind: "pebble"
+  for (const std::uint8_t k : sys.particles().kind) kind.push_back(kind_names_.at(k));
+  return kind;
 }
 
 void DemOutputs::final_state(const dem::DemSystem& sys, const geometry::Cavity& cavity,
@@ -39,15 +51,15 @@ void DemOutputs::final_state(const dem::DemSystem& sys, const geometry::Cavity& 
                              const io::PebbleFuelColumns* fuel) {
   log(sys);
   vtk(sys, temperature, fuel);
-  io::write_pebbles_csv(folder_.file("pebbles.csv"), sys.particles(), temperature, fuel);
+  io::write_pebbles_csv(folder_.file("pebbles.csv"), sys.particles(), temperature, fuel,
+                        &kind_names_);
   io::CsvWriter csv(folder_.file("porosity_radial.csv"), "z_m,distance_from_wall_m,porosity");
   for (const auto& prof :
        dem::radial_porosity(sys.particles(), cavity, cfg_.porosity_heights, cfg_.porosity_bin))
     for (std::size_t k = 0; k < prof.porosity.size(); ++k)
       csv.row({prof.z, prof.distance_from_wall[k], prof.porosity[k]});
   if (cfg_.neutronics_export) {
-    const auto bed =
-        io::neutronics_bed(sys.particles(), fuel ? fuel->kind : std::vector<std::string>{});
+    const auto bed = io::neutronics_bed(sys.particles(), fuel ? fuel->kind : kind_per_pebble(sys));
     io::write_serpent_pbed(folder_.file("bed.pbed"), bed);
     io::write_neutronics_csv(folder_.file("pebbles_neutronics.csv"), bed);
   }

@@ -18,8 +18,11 @@ inline constexpr const char* dem_log_header =
 
 class DemOutputs {
  public:
-  /// Writes into `folder` (which outlives it).
-  DemOutputs(io::OutputFolder& folder, const io::OutputConfig& cfg);
+  /// Writes into `folder` (which outlives it); `kind_names`: a DEM case's [pebbles.kindN] names
+  /// (empty: one kind), written as the `kind` of pebbles.csv, the VTK files and the neutronics
+  /// export.
+  DemOutputs(io::OutputFolder& folder, const io::OutputConfig& cfg,
+             std::vector<std::string> kind_names = {});
   /// One row of dem_log.csv: time, step, kinetic energy, pebbles, contacts, max overlap / radius,
   /// the contacts' friction min, mean, max.
   void log(const dem::DemSystem& sys);
@@ -39,8 +42,12 @@ class DemOutputs {
   void maybe(const dem::DemSystem& sys, const std::vector<double>& temperature = {});
 
  private:
+  /// Each pebble's kind name in particle order (empty with one kind).
+  std::vector<std::string> kind_per_pebble(const dem::DemSystem& sys) const;
+
   io::OutputFolder& folder_;
   io::OutputConfig cfg_;
+  std::vector<std::string> kind_names_;
   io::PvdSeries series_;
   io::CsvWriter log_;
   int frame_ = 0;

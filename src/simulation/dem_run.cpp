@@ -83,7 +83,7 @@ io::RunSummary run_dem_case(const io::DemCase& c, const RunOptions& options) {
   summary.simd = dem::simd_target_name(sys.simd_target());
   io::OutputFolder folder(options.output_dir);
   folder.clear_previous();
-  DemOutputs out(folder, c.output);
+  DemOutputs out(folder, c.output, c.kind_names);
   spdlog::info("{}: DEM on {} threads, SIMD {}", c.name, threads, summary.simd);
   std::mt19937_64 rng(c.insertion.seed);
   std::int64_t settled_step = -1;

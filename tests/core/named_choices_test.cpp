@@ -47,7 +47,8 @@ TEST(NamedChoices, EveryRegisteredNameIsDocumented) {
       &fluid::solid_conductions().names(),  &io::vtk_formats().names(),
       &fuel::conductivity_laws().names(),   &fuel::heat_capacity_laws().names(),
       &fuel::mixing_rules().names(),        &dem::simd_targets().names(),
-      &fluid::flow_directions().names(),    &fluid::dispersion_laws().names()};
+      &fluid::flow_directions().names(),    &fluid::dispersion_laws().names(),
+      &dem::kind_pair_rules().names()};
   for (const auto* names : all)
     for (const std::string& n : *names) {
       std::string quoted = "\"";
