@@ -263,7 +263,7 @@ class DemSystem {
   void find_wall_candidates();
   /// Derives the time step, skin and Rayleigh step; fails on unstable dt or pebbles outside.
   void configure();
-  /// The Rayleigh step of the smallest radius and largest density with the softest-shear
+  /// The Rayleigh step of the smallest radius and largest density with the stiffest-shear
   /// material (pebble_material, or the smallest over kind_materials) [s].
   double rayleigh_of(double r_min, double rho_max) const;
   /// The per-kind laws (per_kind_laws_); checks the pebbles' kinds.

@@ -63,6 +63,41 @@ std::string bytes_text(double b) {
   return fmt::format("{:.3g} {}", b, unit[k]);
 }
 
+/// The smallest radius any pebble can get (the kinds' smallest, times 1 - radius_spread).
+double min_pebble_radius(const DemCase& c) {
+  double r = c.pebble.radius;
+  if (!c.pebble.kinds.empty()) {
+    r = c.pebble.kinds[0].radius;
+    for (const auto& k : c.pebble.kinds) r = std::min(r, k.radius);
+  }
+  return r * (1.0 - c.pebble.radius_spread);
+}
+
+/// The mean solid volume of a pebble: (4/3) pi r^3 of [pebbles] radius, or the kinds' by their
+/// number fractions [m^3].
+double mean_pebble_volume(const DemCase& c) {
+  if (c.pebble.kinds.empty()) return sphere_volume(c.pebble.radius);
+  double v = 0.0;
+  for (std::size_t k = 0; k < c.pebble.kinds.size(); ++k)
+    v += c.pebble.fractions[k] * sphere_volume(c.pebble.kinds[k].radius);
+  return v;
+}
+
+/// The Rayleigh step the engine will take (as DemSystem: the smallest radius, the densest kind,
+/// the material stiffest in shear: the smallest step) [s].
+double case_rayleigh_step(const DemCase& c) {
+  double rho = c.pebble.density;
+  if (!c.pebble.kinds.empty()) {
+    rho = 0.0;
+    for (const auto& k : c.pebble.kinds) rho = std::max(rho, k.density);
+  }
+  const double r = min_pebble_radius(c);
+  double rayleigh = dem::rayleigh_time_step(r, rho, c.dem.pebble_material);
+  for (const auto& m : c.dem.kind_materials)
+    rayleigh = std::min(rayleigh, dem::rayleigh_time_step(r, rho, m));
+  return rayleigh;
+}
+
 /// Refuses a run whose pebbles or neighbour grid cannot fit in memory, before anything starts.
 void check_size(const DemCase& c, const Table& pebbles) {
   const double n = static_cast<double>(c.pebble_count);
@@ -77,9 +112,8 @@ void check_size(const DemCase& c, const Table& pebbles) {
                     c.pebble_count, bytes_text(pebble_bytes), bounds::bytes_per_pebble, machine));
   // The neighbour list bins the cavity's bounding box (0.1 m margin) into cells of one pebble
   // diameter plus the skin (dem::DemSystem).
-  const double r_max = c.pebble.radius * (1.0 + c.pebble.radius_spread);
-  const double skin =
-      c.dem.skin > 0.0 ? c.dem.skin : 0.2 * c.pebble.radius * (1.0 - c.pebble.radius_spread);
+  const double r_max = c.pebble.max_radius();
+  const double skin = c.dem.skin > 0.0 ? c.dem.skin : 0.2 * min_pebble_radius(c);
   const double cell = 2.0 * r_max + skin;
   const double width = 2.0 * (c.cavity.side().r_max() + 0.1);
   const double height = c.cavity.z_top() - c.cavity.z_bottom() + 0.2;
@@ -193,17 +227,7 @@ void read_dem(const Table& d, DemCase& c) {
                                    "here: {}",
                                    dem::simd_target_name(c.dem.simd),
                                    fmt::join(dem::runnable_simd_target_names(), ", ")));
-  const double r_min = c.pebble.radius * (1.0 - c.pebble.radius_spread);
-  const double rho = c.pebble.density;
-  double rayleigh = dem::rayleigh_time_step(r_min, rho, c.dem.pebble_material);
-  if (!c.pebble.kinds.empty()) {  // as DemSystem: smallest radius, densest, softest in shear
-    double r = c.pebble.kinds[0].radius, d = 0.0;
-    for (const auto& k : c.pebble.kinds) r = std::min(r, k.radius), d = std::max(d, k.density);
-    r *= 1.0 - c.pebble.radius_spread;
-    rayleigh = dem::rayleigh_time_step(r, d, c.dem.pebble_material);
-    for (const auto& m : c.dem.kind_materials)
-      rayleigh = std::min(rayleigh, dem::rayleigh_time_step(r, d, m));
-  }
+  const double rayleigh = case_rayleigh_step(c);
   c.dem.time_step =
       d.number("time_step", dem::default_time_step_fraction * rayleigh, Range::positive());
   if (c.dem.time_step > dem::max_time_step_fraction * rayleigh * (1.0 + 1e-12))
@@ -319,25 +343,46 @@ void read_output(const Table& o, DemCase& c) {
   }
 }
 
-/// The pebbles fit the cavity: wide enough everywhere, enough volume for the bed.
+/// The kind of largest radius (0 without kinds).
+std::size_t largest_kind(const DemCase& c) {
+  std::size_t k = 0;
+  for (std::size_t q = 1; q < c.pebble.kinds.size(); ++q)
+    if (c.pebble.kinds[q].radius > c.pebble.kinds[k].radius) k = q;
+  return k;
+}
+
+/// The pebbles fit the cavity: wide enough everywhere, enough volume for the bed; with kinds,
+/// each kind's radius counts (the widest kind for the width, the mix for the volume).
 void check_fit(const CaseFile& file, const Table& pebbles, const DemCase& c) {
   // The wall model treats each pebble-wall contact as one point: the cavity must be at least a
   // pebble diameter wide in radius everywhere, or a pebble could touch opposite walls at once.
-  const double r_largest = c.pebble.radius * (1.0 + c.pebble.radius_spread);
-  if (c.cavity.side().r_min() < 2.0 * r_largest)
+  const double r_largest = c.pebble.max_radius();
+  const double r_wall = c.cavity.side().r_min();
+  if (r_wall < 2.0 * r_largest) {
+    if (!c.kind_names.empty()) {
+      const std::string key = fmt::format("kind{}", largest_kind(c) + 1);
+      pebbles.table(key).fail_key(
+          "radius", fmt::format("pebbles of kind '{}' (diameter up to {} m) are wider than the "
+                                "narrowest wall radius {} m of [geometry] wall_profile (the wall "
+                                "contact needs at least one diameter); use a smaller radius or "
+                                "widen the chute",
+                                c.kind_names[largest_kind(c)], 2.0 * r_largest, r_wall));
+    }
     fail(
         "{}: [geometry] wall_profile: the narrowest wall radius {} m is narrower than one pebble "
         "diameter ({} m); widen the chute",
-        file.path(), c.cavity.side().r_min(), 2.0 * r_largest);
+        file.path(), r_wall, 2.0 * r_largest);
+  }
 
   // The bed must fit: solid volume over a dense random packing (0.64) against the cavity.
-  const double solid = static_cast<double>(c.pebble_count) * sphere_volume(c.pebble.radius);
+  const double solid = static_cast<double>(c.pebble_count) * mean_pebble_volume(c);
   const double cavity_volume = c.cavity.volume();
   if (solid / 0.64 > cavity_volume)
     pebbles.fail_key("count",
-                     fmt::format("{} pebbles need at least {:.3f} m^3 of bed (packing 0.64) "
+                     fmt::format("{} pebbles{} need at least {:.3f} m^3 of bed (packing 0.64) "
                                  "but the cavity holds {:.3f} m^3; use fewer pebbles",
-                                 c.pebble_count, solid / 0.64, cavity_volume));
+                                 c.pebble_count, c.kind_names.empty() ? "" : " of the kinds' mix",
+                                 solid / 0.64, cavity_volume));
 }
 
 }  // namespace
@@ -440,8 +485,8 @@ std::string resolved_toml(const DemCase& c) {
       "\n[dem]\ntime_step = {:.6g}\ngravity = [{}, {}, {}]\nskin = {}\nsort_interval = {}\nsimd = "
       "\"{}\"\n",
       c.dem.time_step, c.dem.gravity.x, c.dem.gravity.y, c.dem.gravity.z,
-      c.dem.skin > 0 ? c.dem.skin : 0.2 * c.pebble.radius * (1 - c.pebble.radius_spread),
-      c.dem.sort_interval, dem::simd_target_name(c.dem.simd));
+      c.dem.skin > 0 ? c.dem.skin : 0.2 * min_pebble_radius(c), c.dem.sort_interval,
+      dem::simd_target_name(c.dem.simd));
   if (c.dem.temperature > 0.0) o += fmt::format("temperature = {}\n", c.dem.temperature);
   o += contact_toml("dem.contact", c.dem.pebble_contact);
   if (!c.kind_names.empty())
@@ -472,15 +517,17 @@ std::string resolved_toml(const DemCase& c) {
   o += "]\n";
 
   // Derived numbers.
-  const double r_min = c.pebble.radius * (1.0 - c.pebble.radius_spread);
-  const double rayleigh = dem::rayleigh_time_step(r_min, c.pebble.density, c.dem.pebble_material);
+  const double rayleigh = case_rayleigh_step(c);
   const double mass = c.pebble.density * sphere_volume(c.pebble.radius);
-  const double solid = static_cast<double>(c.pebble_count) * sphere_volume(c.pebble.radius);
+  const double solid = static_cast<double>(c.pebble_count) * mean_pebble_volume(c);
   o += "\n# --- derived ---\n";
   o += fmt::format("# Rayleigh time step           {:.4g} s (stable limit 0.3x = {:.4g} s)\n",
                    rayleigh, dem::max_time_step_fraction * rayleigh);
   o += fmt::format("# time step / Rayleigh         {:.3f}\n", c.dem.time_step / rayleigh);
-  o += fmt::format("# pebble mass                  {:.4g} kg\n", mass);
+  if (c.kind_names.empty()) o += fmt::format("# pebble mass                  {:.4g} kg\n", mass);
+  for (std::size_t k = 0; k < c.kind_names.size(); ++k)
+    o += fmt::format("# pebble mass of kind {:<8} {:.4g} kg\n", c.kind_names[k],
+                     c.pebble.kinds[k].density * sphere_volume(c.pebble.kinds[k].radius));
   o += fmt::format("# solid volume                 {:.4g} m^3\n", solid);
   o += fmt::format("# bed volume at packing 0.61   {:.4g} m^3 (cavity {:.4g} m^3)\n", solid / 0.61,
                    c.cavity.volume());

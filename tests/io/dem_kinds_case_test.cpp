@@ -76,3 +76,27 @@ TEST(DemKindsCase, BadKindContactsNameTheKey) {
       error_of(std::string("[dem.contact]\nkind_pair_rule = \"max\"\n") + two_kinds);
   EXPECT_NE(e4.find("kind_pair_rule"), std::string::npos) << e4;
 }
+
+// The bed-fit checks take each kind's radius: in the tiny case's cylinder of radius 0.2 m, a kind
+// of radius 0.12 m is wider than the wall radius allows (the [pebbles] radius, 0.03 m, fits), and
+// 18 of 20 pebbles of radius 0.1 m need more bed than the 0.075 m^3 cavity; a mix of 5 and 3 cm
+// pebbles fits.
+TEST(DemKindsCase, TheBedFitChecksTakeTheKindsRadii) {
+  const std::string wide =
+      error_of("[pebbles.kind1]\nfraction = 0.5\n[pebbles.kind2]\nname = \"big\"\nfraction = "
+               "0.5\nradius = 0.12\n");
+  EXPECT_NE(wide.find("[pebbles.kind2] radius = 0.12"), std::string::npos) << wide;
+  EXPECT_NE(wide.find("kind 'big'"), std::string::npos) << wide;
+  EXPECT_NE(wide.find("narrowest wall radius 0.2 m"), std::string::npos) << wide;
+  const std::string full =
+      error_of("[pebbles.kind1]\nfraction = 0.1\n[pebbles.kind2]\nfraction = 0.9\nradius = 0.1\n");
+  EXPECT_NE(full.find("[pebbles] count = 20"), std::string::npos) << full;
+  EXPECT_NE(full.find("kinds' mix"), std::string::npos) << full;
+  const io::DemCase fits =
+      read("[pebbles.kind1]\nfraction = 0.5\nradius = 0.05\n[pebbles.kind2]\nfraction = 0.5\n");
+  EXPECT_EQ(fits.pebble.max_radius(), 0.05);
+  // The default skin is a fifth of the smallest kind's radius (resolved TOML).
+  const io::DemCase small =
+      read("[pebbles.kind1]\nfraction = 0.5\nradius = 0.01\n[pebbles.kind2]\nfraction = 0.5\n");
+  EXPECT_NE(io::resolved_toml(small).find("skin = 0.002\n"), std::string::npos);
+}
