@@ -36,7 +36,8 @@ const char* name(RunStatus status) {
 }
 
 BedSummary bed_summary(const dem::DemSystem& sys, const geometry::Cavity& cavity,
-                       double pebble_radius, double wall_time_s) {
+                       double pebble_radius, double wall_time_s,
+                       const std::vector<std::string>& kind_names) {
   const dem::ParticleSet& P = sys.particles();
   const auto st = sys.contact_stats();
   BedSummary b;
@@ -65,6 +66,10 @@ BedSummary bed_summary(const dem::DemSystem& sys, const geometry::Cavity& cavity
   b.floor_contacts = loads.floor_contacts;
   b.ceiling_contacts = loads.ceiling_contacts;
   b.side_contacts = loads.side_contacts;
+  if (!kind_names.empty()) {
+    for (const std::string& k : kind_names) b.pebbles_per_kind[k] = 0;  // absent kinds: 0
+    for (const std::uint8_t k : P.kind) ++b.pebbles_per_kind[kind_names.at(k)];
+  }
   if (P.size() > 0) {
     double top = -1e300, bottom = 1e300;
     for (std::size_t i = 0; i < P.size(); ++i) {
@@ -141,6 +146,7 @@ void put_bed(nlohmann::json& j, const BedSummary& b) {
                      {"floor_contacts", b.floor_contacts},
                      {"ceiling_contacts", b.ceiling_contacts},
                      {"side_contacts", b.side_contacts}};
+  if (!b.pebbles_per_kind.empty()) j["pebbles_per_kind"] = b.pebbles_per_kind;
 }
 
 void put_cavity(nlohmann::json& j, const CavitySummary& c) {

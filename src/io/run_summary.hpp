@@ -45,6 +45,9 @@ struct BedSummary {
   /// at the end, with their contact counts (dem::DemSystem::wall_loads).
   double floor_load_z_n = 0.0, ceiling_load_z_n = 0.0, side_load_z_n = 0.0;
   std::int64_t floor_contacts = 0, ceiling_contacts = 0, side_contacts = 0;
+  /// A DEM run with [pebbles.kindN]: kind name -> pebbles of that kind (empty: one kind, not
+  /// written; a coupled run's fuel kinds are FuelSummary's).
+  std::map<std::string, std::int64_t> pebbles_per_kind;
 };
 
 /// The cavity of a DEM or coupled run (for the figure scripts).
@@ -152,9 +155,12 @@ struct RunSummary {
 };
 
 /// The bed part from a DEM system (one definition of every bed key for every run kind); the bulk
-/// packing fraction is measured min(3 d, R_max / 4) from the walls and the bed's ends.
+/// packing fraction is measured min(3 d, R_max / 4) from the walls and the bed's ends;
+/// `kind_names` (a DEM case's [pebbles.kindN] names, indexed by ParticleSet::kind) gives
+/// pebbles_per_kind.
 BedSummary bed_summary(const dem::DemSystem& sys, const geometry::Cavity& cavity,
-                       double pebble_radius, double wall_time_s);
+                       double pebble_radius, double wall_time_s,
+                       const std::vector<std::string>& kind_names = {});
 /// The cavity part (floor, top, wall profile).
 CavitySummary cavity_summary(const geometry::Cavity& cavity);
 

@@ -1,10 +1,12 @@
 // A DEM run with pebble kinds: the `kind` column of pebbles.csv and the VTK `kind` array (only
-// when kinds are given), and the kinds in the neutronics export (docs/outputs.md).
+// when kinds are given), the kinds in the neutronics export and summary.json's pebbles_per_kind
+// (docs/outputs.md).
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -50,7 +52,8 @@ std::vector<std::vector<std::string>> csv_rows(const fs::path& path, std::string
 }  // namespace
 
 // With kinds: pebbles.csv ends in `kind`, each pebble's kind name (its id's draw) and radius; the
-// last VTK frame has the `kind` index array; pebbles_neutronics.csv names the kinds.
+// last VTK frame has the `kind` index array; pebbles_neutronics.csv names the kinds; summary.json
+// counts them.
 TEST(DemKindsRun, PebblesCsvAndVtkCarryTheKind) {
   const fs::path dir = run("two_kinds", kinds);
   std::string header;
@@ -79,9 +82,17 @@ TEST(DemKindsRun, PebblesCsvAndVtkCarryTheKind) {
   const auto bed = csv_rows(dir / "pebbles_neutronics.csv", nheader);
   ASSERT_EQ(bed.size(), 20u);
   for (std::size_t i = 0; i < bed.size(); ++i) EXPECT_EQ(bed[i][4], rows[i][9]) << i;
+  // summary.json: pebbles_per_kind counts the same kinds.
+  std::ifstream js(dir / "summary.json");
+  const nlohmann::json summary = nlohmann::json::parse(js);
+  ASSERT_TRUE(summary.contains("pebbles_per_kind"));
+  EXPECT_EQ(summary["pebbles_per_kind"].size(), 2u);
+  EXPECT_EQ(summary["pebbles_per_kind"]["fuel"].get<int>(), seen["fuel"]);
+  EXPECT_EQ(summary["pebbles_per_kind"]["graphite"].get<int>(), seen["graphite"]);
 }
 
-// Without kinds a DEM run's files keep their columns: no `kind` in pebbles.csv or the VTK file.
+// Without kinds a DEM run's files keep their columns: no `kind` in pebbles.csv or the VTK file,
+// no pebbles_per_kind.
 TEST(DemKindsRun, OneKindWritesNoKindColumn) {
   const fs::path dir = run("one_kind", "");
   std::string header;
@@ -92,4 +103,6 @@ TEST(DemKindsRun, OneKindWritesNoKindColumn) {
   EXPECT_FALSE(test::read_vtk((dir / "pebbles_000001.vtp").string()).arrays.count("kind"));
   std::string nheader;
   EXPECT_EQ(csv_rows(dir / "pebbles_neutronics.csv", nheader)[0][4], "pebble");
+  std::ifstream js(dir / "summary.json");
+  EXPECT_FALSE(nlohmann::json::parse(js).contains("pebbles_per_kind"));
 }
