@@ -149,7 +149,7 @@ class DemSystem {
   const ContactLaw& pebble_law() const { return pebble_law_; }
   const ContactLaw& wall_law() const { return wall_law_; }
   /// The law of a contact between pebbles of kinds a and b, and of a pebble of kind a with a wall
-  /// (pebble_law() / wall_law() when the kinds share one material).
+  /// (pebble_law() / wall_law() when the kinds share the single law).
   const ContactLaw& pair_law(int a, int b) const;
   const ContactLaw& kind_wall_law(int a) const;
   /// Whether the kinds' contact laws differ (material, restitution or friction): then the loops

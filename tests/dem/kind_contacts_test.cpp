@@ -222,3 +222,20 @@ TEST(KindContacts, KindsOfTheSingleLawKeepTheVectorKernel) {
   EXPECT_EQ(other.kind_wall_law(0).friction, 0.2);
   EXPECT_EQ(other.pair_law(0, 1).friction, 0.2);
 }
+
+// The wall loads use each kind's wall law: a 10 GPa kind-1 pebble resting on the floor at the
+// Hertz overlap of its weight (E* of its material and the wall's) loads the floor by its weight.
+TEST(KindContacts, WallLoadsUseTheKindsWallLaw) {
+  DemSettings s = two_kind_settings(KindPairRule::mean, DampingModel::restitution);
+  s.gravity = {0.0, 0.0, -g};
+  const double r = 0.03, rho = 1857.0, m = rho * sphere_volume(r);
+  const ContactLaw wall = ContactLaw::make(s.kind_materials[1], s.wall_material, s.wall_contact);
+  const double overlap =
+      std::pow(m * g / (4.0 / 3.0 * wall.effective_modulus * std::sqrt(r)), 2.0 / 3.0);
+  ParticleSet p;
+  p.add(0, {0.0, 0.0, r - overlap}, r, rho, {}, 1);
+  DemSystem sys(pebsim::testing::big_box(), s, p);
+  const WallLoads loads = sys.wall_loads();
+  EXPECT_EQ(loads.floor_contacts, 1);
+  EXPECT_NEAR(loads.floor.z, -m * g, 1e-9 * m * g);
+}
