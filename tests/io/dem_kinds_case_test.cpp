@@ -82,9 +82,9 @@ TEST(DemKindsCase, BadKindContactsNameTheKey) {
 // 18 of 20 pebbles of radius 0.1 m need more bed than the 0.075 m^3 cavity; a mix of 5 and 3 cm
 // pebbles fits.
 TEST(DemKindsCase, TheBedFitChecksTakeTheKindsRadii) {
-  const std::string wide =
-      error_of("[pebbles.kind1]\nfraction = 0.5\n[pebbles.kind2]\nname = \"big\"\nfraction = "
-               "0.5\nradius = 0.12\n");
+  const std::string wide = error_of(
+      "[pebbles.kind1]\nfraction = 0.5\n[pebbles.kind2]\nname = \"big\"\nfraction = "
+      "0.5\nradius = 0.12\n");
   EXPECT_NE(wide.find("[pebbles.kind2] radius = 0.12"), std::string::npos) << wide;
   EXPECT_NE(wide.find("kind 'big'"), std::string::npos) << wide;
   EXPECT_NE(wide.find("narrowest wall radius 0.2 m"), std::string::npos) << wide;
