@@ -261,9 +261,9 @@ void read_insertion(const Table& ins, const Table& pebbles, bool from_file, DemC
                                             rows, c.insertion.file));
     c.pebble_count = rows;
   }
-  const double z_lo_default = c.cavity.z_bottom() + c.pebble.radius * 1.5;
-  c.insertion.region.z_min = ins.number("z_min", z_lo_default);
-  c.insertion.region.z_max = ins.number("z_max", c.cavity.z_top() - c.pebble.radius * 1.5);
+  const double r = largest_pebble_radius(c);  // [pebbles] radius, or the largest kind's
+  c.insertion.region.z_min = ins.number("z_min", c.cavity.z_bottom() + r * 1.5);
+  c.insertion.region.z_max = ins.number("z_max", c.cavity.z_top() - r * 1.5);
   // (Non-finite z_min / z_max are refused by number(); the cavity check below bounds them.)
   if (c.insertion.region.z_max <= c.insertion.region.z_min)
     ins.fail_key("z_max", fmt::format("must be above z_min = {} m", c.insertion.region.z_min));
@@ -386,6 +386,10 @@ void check_fit(const CaseFile& file, const Table& pebbles, const DemCase& c) {
 }
 
 }  // namespace
+
+double largest_pebble_radius(const DemCase& c) {
+  return c.pebble.max_radius() / (1.0 + c.pebble.radius_spread);
+}
 
 DemCase read_dem_case(const CaseFile& file) {
   const Table root = file.root();

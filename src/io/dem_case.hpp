@@ -60,6 +60,10 @@ struct DemCase {
   OutputConfig output;
 };
 
+/// The radius of a DEM case's largest pebbles before radius_spread: [pebbles] radius, or with
+/// kinds the largest kind's (the summary's pebble_radius_m and bulk margin).
+double largest_pebble_radius(const DemCase& c);
+
 /// Reads [case], [geometry], [pebbles], [walls], [dem], [dem.contact], [dem.wall_contact],
 /// [dem.insertion], [dem.settle], [buoyancy], [output]. Throws pebsim::Error naming file, key and
 /// value for anything invalid. Does not reject unknown keys (the caller does, once every reader

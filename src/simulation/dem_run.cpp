@@ -63,7 +63,8 @@ void write_early_summary(io::RunSummary& summary, const dem::DemSystem& sys, con
                          const Timer& wall, io::OutputFolder& folder) {
   summary.simulated_time_s = sys.time();
   summary.wall_time_s = wall.seconds();
-  summary.bed = io::bed_summary(sys, c.cavity, c.pebble.radius, summary.wall_time_s, c.kind_names);
+  summary.bed = io::bed_summary(sys, c.cavity, io::largest_pebble_radius(c), summary.wall_time_s,
+                                c.kind_names);
   io::write_summary(folder.file("summary.json"), summary);
 }
 
@@ -141,7 +142,8 @@ io::RunSummary run_dem_case(const io::DemCase& c, const RunOptions& options) {
   summary.status = stop_requested() ? io::RunStatus::interrupted : io::RunStatus::completed;
   summary.simulated_time_s = sys.time();
   summary.wall_time_s = wall.seconds();
-  summary.bed = io::bed_summary(sys, c.cavity, c.pebble.radius, summary.wall_time_s, c.kind_names);
+  summary.bed = io::bed_summary(sys, c.cavity, io::largest_pebble_radius(c), summary.wall_time_s,
+                                c.kind_names);
   summary.bed->settled = settled_step >= 0;
   summary.bed->memory_bytes_per_pebble = sys.memory_bytes_per_pebble();
   summary.cavity = io::cavity_summary(c.cavity);

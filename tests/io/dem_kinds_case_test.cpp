@@ -95,6 +95,9 @@ TEST(DemKindsCase, TheBedFitChecksTakeTheKindsRadii) {
   const io::DemCase fits =
       read("[pebbles.kind1]\nfraction = 0.5\nradius = 0.05\n[pebbles.kind2]\nfraction = 0.5\n");
   EXPECT_EQ(fits.pebble.max_radius(), 0.05);
+  EXPECT_EQ(io::largest_pebble_radius(fits), 0.05);
+  EXPECT_NEAR(fits.insertion.region.z_min, 0.075, 1e-15);  // 1.5 radii of the largest kind
+  EXPECT_NEAR(fits.insertion.region.z_max, 0.6 - 0.075, 1e-15);
   // The default skin is a fifth of the smallest kind's radius (resolved TOML).
   const io::DemCase small =
       read("[pebbles.kind1]\nfraction = 0.5\nradius = 0.01\n[pebbles.kind2]\nfraction = 0.5\n");

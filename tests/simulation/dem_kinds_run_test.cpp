@@ -23,7 +23,7 @@ namespace fs = std::filesystem;
 namespace {
 const char* const kinds =
     "[pebbles.kind1]\nname = \"fuel\"\nfraction = 0.6\n"
-    "[pebbles.kind2]\nname = \"graphite\"\nfraction = 0.4\nradius = 0.025\n";
+    "[pebbles.kind2]\nname = \"graphite\"\nfraction = 0.4\nradius = 0.035\n";
 
 /// Runs the tiny DEM case with `extra` (and the neutronics export) into a scratch folder.
 fs::path run(const std::string& name, const std::string& extra) {
@@ -67,7 +67,7 @@ TEST(DemKindsRun, PebblesCsvAndVtkCarryTheKind) {
     ASSERT_EQ(r.size(), 10u);
     const int k = draw_kind(std::stoll(r[0]), 1, fractions);
     EXPECT_EQ(r[9], names[k]) << r[0];
-    EXPECT_EQ(std::stod(r[4]), k == 0 ? 0.03 : 0.025) << r[0];
+    EXPECT_EQ(std::stod(r[4]), k == 0 ? 0.03 : 0.035) << r[0];
     ++seen[r[9]];
   }
   EXPECT_EQ(seen.size(), 2u);  // both kinds among the 20 pebbles
@@ -77,7 +77,7 @@ TEST(DemKindsRun, PebblesCsvAndVtkCarryTheKind) {
   const std::vector<double> radius = vtk.arrays.at("radius").values();
   ASSERT_EQ(kind.size(), 20u);
   for (std::size_t i = 0; i < kind.size(); ++i)
-    EXPECT_EQ(radius[i], kind[i] == 0.0 ? 0.03 : 0.025) << i;
+    EXPECT_EQ(radius[i], kind[i] == 0.0 ? 0.03 : 0.035) << i;
   std::string nheader;
   const auto bed = csv_rows(dir / "pebbles_neutronics.csv", nheader);
   ASSERT_EQ(bed.size(), 20u);
@@ -89,6 +89,7 @@ TEST(DemKindsRun, PebblesCsvAndVtkCarryTheKind) {
   EXPECT_EQ(summary["pebbles_per_kind"].size(), 2u);
   EXPECT_EQ(summary["pebbles_per_kind"]["fuel"].get<int>(), seen["fuel"]);
   EXPECT_EQ(summary["pebbles_per_kind"]["graphite"].get<int>(), seen["graphite"]);
+  EXPECT_EQ(summary["pebble_radius_m"].get<double>(), 0.035);  // the largest kind's
 }
 
 // Without kinds a DEM run's files keep their columns: no `kind` in pebbles.csv or the VTK file,
