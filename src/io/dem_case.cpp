@@ -351,9 +351,9 @@ std::size_t largest_kind(const DemCase& c) {
   return k;
 }
 
-/// The pebbles fit the cavity: wide enough everywhere, enough volume for the bed; with kinds,
-/// each kind's radius counts (the widest kind for the width, the mix for the volume).
-void check_fit(const CaseFile& file, const Table& pebbles, const DemCase& c) {
+/// The cavity is wide enough everywhere for the largest pebbles (of the widest kind); checked
+/// before the insertion region, whose defaults take that radius.
+void check_width(const CaseFile& file, const Table& pebbles, const DemCase& c) {
   // The wall model treats each pebble-wall contact as one point: the cavity must be at least a
   // pebble diameter wide in radius everywhere, or a pebble could touch opposite walls at once.
   const double r_largest = c.pebble.max_radius();
@@ -373,7 +373,10 @@ void check_fit(const CaseFile& file, const Table& pebbles, const DemCase& c) {
         "diameter ({} m); widen the chute",
         file.path(), r_wall, 2.0 * r_largest);
   }
+}
 
+/// The bed fits the cavity's volume; with kinds, at their mean pebble volume.
+void check_volume(const Table& pebbles, const DemCase& c) {
   // The bed must fit: solid volume over a dense random packing (0.64) against the cavity.
   const double solid = static_cast<double>(c.pebble_count) * mean_pebble_volume(c);
   const double cavity_volume = c.cavity.volume();
@@ -405,6 +408,7 @@ DemCase read_dem_case(const CaseFile& file) {
   read_kinds(pebbles, from_file, c);  // before [dem]'s time step: it takes the kinds' radii
   read_dem(d, c);
   read_kind_contacts(pebbles, c);
+  check_width(file, pebbles, c);
   read_insertion(d.table("insertion"), pebbles, from_file, c);
   read_settle(d, d.table("settle"), c);
   const Table b = root.table("buoyancy");
@@ -412,7 +416,7 @@ DemCase read_dem_case(const CaseFile& file) {
   c.buoyancy.fluid_density = b.number("fluid_density", 1950.0, bounds::density);
 
   read_output(root.table("output"), c);
-  check_fit(file, pebbles, c);
+  check_volume(pebbles, c);
   check_size(c, pebbles);
   return c;
 }
