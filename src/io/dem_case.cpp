@@ -63,6 +63,41 @@ std::string bytes_text(double b) {
   return fmt::format("{:.3g} {}", b, unit[k]);
 }
 
+/// The smallest radius any pebble can get (the kinds' smallest, times 1 - radius_spread).
+double min_pebble_radius(const DemCase& c) {
+  double r = c.pebble.radius;
+  if (!c.pebble.kinds.empty()) {
+    r = c.pebble.kinds[0].radius;
+    for (const auto& k : c.pebble.kinds) r = std::min(r, k.radius);
+  }
+  return r * (1.0 - c.pebble.radius_spread);
+}
+
+/// The mean solid volume of a pebble: (4/3) pi r^3 of [pebbles] radius, or the kinds' by their
+/// number fractions [m^3].
+double mean_pebble_volume(const DemCase& c) {
+  if (c.pebble.kinds.empty()) return sphere_volume(c.pebble.radius);
+  double v = 0.0;
+  for (std::size_t k = 0; k < c.pebble.kinds.size(); ++k)
+    v += c.pebble.fractions[k] * sphere_volume(c.pebble.kinds[k].radius);
+  return v;
+}
+
+/// The Rayleigh step the engine will take (as DemSystem: the smallest radius, the densest kind,
+/// the material stiffest in shear: the smallest step) [s].
+double case_rayleigh_step(const DemCase& c) {
+  double rho = c.pebble.density;
+  if (!c.pebble.kinds.empty()) {
+    rho = 0.0;
+    for (const auto& k : c.pebble.kinds) rho = std::max(rho, k.density);
+  }
+  const double r = min_pebble_radius(c);
+  double rayleigh = dem::rayleigh_time_step(r, rho, c.dem.pebble_material);
+  for (const auto& m : c.dem.kind_materials)
+    rayleigh = std::min(rayleigh, dem::rayleigh_time_step(r, rho, m));
+  return rayleigh;
+}
+
 /// Refuses a run whose pebbles or neighbour grid cannot fit in memory, before anything starts.
 void check_size(const DemCase& c, const Table& pebbles) {
   const double n = static_cast<double>(c.pebble_count);
@@ -77,9 +112,8 @@ void check_size(const DemCase& c, const Table& pebbles) {
                     c.pebble_count, bytes_text(pebble_bytes), bounds::bytes_per_pebble, machine));
   // The neighbour list bins the cavity's bounding box (0.1 m margin) into cells of one pebble
   // diameter plus the skin (dem::DemSystem).
-  const double r_max = c.pebble.radius * (1.0 + c.pebble.radius_spread);
-  const double skin =
-      c.dem.skin > 0.0 ? c.dem.skin : 0.2 * c.pebble.radius * (1.0 - c.pebble.radius_spread);
+  const double r_max = c.pebble.max_radius();
+  const double skin = c.dem.skin > 0.0 ? c.dem.skin : 0.2 * min_pebble_radius(c);
   const double cell = 2.0 * r_max + skin;
   const double width = 2.0 * (c.cavity.side().r_max() + 0.1);
   const double height = c.cavity.z_top() - c.cavity.z_bottom() + 0.2;
@@ -103,8 +137,6 @@ void check_size(const DemCase& c, const Table& pebbles) {
 
 namespace {
 
-void read_kinds(const Table& pebbles, bool from_file, DemCase& c);
-
 /// [pebbles] and the materials of [pebbles] and [walls].
 void read_pebbles(const Table& root, const Table& pebbles, bool from_file, DemCase& c) {
   c.pebble_count = from_file ? pebbles.integer("count", 0, Range::non_negative())
@@ -114,7 +146,34 @@ void read_pebbles(const Table& root, const Table& pebbles, bool from_file, DemCa
   c.pebble.density = pebbles.number("density", 1857.0, bounds::density);
   c.dem.pebble_material = read_material(pebbles, dem::Material{});
   c.dem.wall_material = read_material(root.table("walls"), c.dem.pebble_material);
-  read_kinds(pebbles, from_file, c);
+}
+
+/// Kind `t`'s restitution and friction, against its own kind and the walls; a constant friction
+/// where [dem.contact] / [dem.wall_contact] give a friction_table is refused.
+dem::KindContact read_kind_contact(const Table& t, const dem::DemSettings& d) {
+  const Range e_range{0.0, 1.0, false, true};
+  dem::KindContact k;
+  k.restitution = t.number("restitution", d.pebble_contact.restitution, e_range);
+  k.friction = t.number("friction", d.pebble_contact.friction, Range::non_negative());
+  k.wall_restitution = t.number("wall_restitution", d.wall_contact.restitution, e_range);
+  k.wall_friction = t.number("wall_friction", d.wall_contact.friction, Range::non_negative());
+  if (t.has("friction") && !d.pebble_contact.friction_table.empty())
+    t.fail_key("friction",
+               "a kind's constant friction cannot join the [dem.contact] friction_table; leave "
+               "one of them out");
+  if (t.has("wall_friction") && !d.wall_contact.friction_table.empty())
+    t.fail_key("wall_friction",
+               "a kind's constant wall friction cannot join the [dem.wall_contact] "
+               "friction_table; leave one of them out");
+  return k;
+}
+
+/// The kinds' contact coefficients, after [dem] (they default to [dem.contact]'s and
+/// [dem.wall_contact]'s).
+void read_kind_contacts(const Table& pebbles, DemCase& c) {
+  for (std::size_t k = 0; k < c.kind_names.size(); ++k)
+    c.dem.kind_contacts.push_back(
+        read_kind_contact(pebbles.table(fmt::format("kind{}", k + 1)), c.dem));
 }
 
 /// [pebbles.kind1], [pebbles.kind2], ...: kinds with their own DEM radius, density and contact
@@ -168,17 +227,7 @@ void read_dem(const Table& d, DemCase& c) {
                                    "here: {}",
                                    dem::simd_target_name(c.dem.simd),
                                    fmt::join(dem::runnable_simd_target_names(), ", ")));
-  const double r_min = c.pebble.radius * (1.0 - c.pebble.radius_spread);
-  const double rho = c.pebble.density;
-  double rayleigh = dem::rayleigh_time_step(r_min, rho, c.dem.pebble_material);
-  if (!c.pebble.kinds.empty()) {  // as DemSystem: smallest radius, densest, softest in shear
-    double r = c.pebble.kinds[0].radius, d = 0.0;
-    for (const auto& k : c.pebble.kinds) r = std::min(r, k.radius), d = std::max(d, k.density);
-    r *= 1.0 - c.pebble.radius_spread;
-    rayleigh = dem::rayleigh_time_step(r, d, c.dem.pebble_material);
-    for (const auto& m : c.dem.kind_materials)
-      rayleigh = std::min(rayleigh, dem::rayleigh_time_step(r, d, m));
-  }
+  const double rayleigh = case_rayleigh_step(c);
   c.dem.time_step =
       d.number("time_step", dem::default_time_step_fraction * rayleigh, Range::positive());
   if (c.dem.time_step > dem::max_time_step_fraction * rayleigh * (1.0 + 1e-12))
@@ -189,6 +238,8 @@ void read_dem(const Table& d, DemCase& c) {
                                         dem::default_time_step_fraction * rayleigh));
   c.dem.pebble_contact = read_contact(d.table("contact"), dem::ContactSettings{});
   c.dem.wall_contact = read_contact(d.table("wall_contact"), c.dem.pebble_contact);
+  c.dem.kind_pair_rule =
+      d.table("contact").choice("kind_pair_rule", dem::kind_pair_rules(), c.dem.kind_pair_rule);
   const bool tabled =
       !c.dem.pebble_contact.friction_table.empty() || !c.dem.wall_contact.friction_table.empty();
   c.dem.temperature = d.number("temperature", 0.0, Range::positive());
@@ -210,9 +261,9 @@ void read_insertion(const Table& ins, const Table& pebbles, bool from_file, DemC
                                             rows, c.insertion.file));
     c.pebble_count = rows;
   }
-  const double z_lo_default = c.cavity.z_bottom() + c.pebble.radius * 1.5;
-  c.insertion.region.z_min = ins.number("z_min", z_lo_default);
-  c.insertion.region.z_max = ins.number("z_max", c.cavity.z_top() - c.pebble.radius * 1.5);
+  const double r = largest_pebble_radius(c);  // [pebbles] radius, or the largest kind's
+  c.insertion.region.z_min = ins.number("z_min", c.cavity.z_bottom() + r * 1.5);
+  c.insertion.region.z_max = ins.number("z_max", c.cavity.z_top() - r * 1.5);
   // (Non-finite z_min / z_max are refused by number(); the cavity check below bounds them.)
   if (c.insertion.region.z_max <= c.insertion.region.z_min)
     ins.fail_key("z_max", fmt::format("must be above z_min = {} m", c.insertion.region.z_min));
@@ -292,28 +343,56 @@ void read_output(const Table& o, DemCase& c) {
   }
 }
 
-/// The pebbles fit the cavity: wide enough everywhere, enough volume for the bed.
-void check_fit(const CaseFile& file, const Table& pebbles, const DemCase& c) {
+/// The kind of largest radius (0 without kinds).
+std::size_t largest_kind(const DemCase& c) {
+  std::size_t k = 0;
+  for (std::size_t q = 1; q < c.pebble.kinds.size(); ++q)
+    if (c.pebble.kinds[q].radius > c.pebble.kinds[k].radius) k = q;
+  return k;
+}
+
+/// The cavity is wide enough everywhere for the largest pebbles (of the widest kind); checked
+/// before the insertion region, whose defaults take that radius.
+void check_width(const CaseFile& file, const Table& pebbles, const DemCase& c) {
   // The wall model treats each pebble-wall contact as one point: the cavity must be at least a
   // pebble diameter wide in radius everywhere, or a pebble could touch opposite walls at once.
-  const double r_largest = c.pebble.radius * (1.0 + c.pebble.radius_spread);
-  if (c.cavity.side().r_min() < 2.0 * r_largest)
+  const double r_largest = c.pebble.max_radius();
+  const double r_wall = c.cavity.side().r_min();
+  if (r_wall < 2.0 * r_largest) {
+    if (!c.kind_names.empty()) {
+      const std::string key = fmt::format("kind{}", largest_kind(c) + 1);
+      pebbles.table(key).fail_key(
+          "radius", fmt::format("pebbles of kind '{}' (diameter up to {} m) are wider than the "
+                                "narrowest wall radius {} m of [geometry] wall_profile (the wall "
+                                "contact needs at least one diameter); use a smaller radius or "
+                                "widen the chute",
+                                c.kind_names[largest_kind(c)], 2.0 * r_largest, r_wall));
+    }
     fail(
         "{}: [geometry] wall_profile: the narrowest wall radius {} m is narrower than one pebble "
         "diameter ({} m); widen the chute",
-        file.path(), c.cavity.side().r_min(), 2.0 * r_largest);
+        file.path(), r_wall, 2.0 * r_largest);
+  }
+}
 
+/// The bed fits the cavity's volume; with kinds, at their mean pebble volume.
+void check_volume(const Table& pebbles, const DemCase& c) {
   // The bed must fit: solid volume over a dense random packing (0.64) against the cavity.
-  const double solid = static_cast<double>(c.pebble_count) * sphere_volume(c.pebble.radius);
+  const double solid = static_cast<double>(c.pebble_count) * mean_pebble_volume(c);
   const double cavity_volume = c.cavity.volume();
   if (solid / 0.64 > cavity_volume)
     pebbles.fail_key("count",
-                     fmt::format("{} pebbles need at least {:.3f} m^3 of bed (packing 0.64) "
+                     fmt::format("{} pebbles{} need at least {:.3f} m^3 of bed (packing 0.64) "
                                  "but the cavity holds {:.3f} m^3; use fewer pebbles",
-                                 c.pebble_count, solid / 0.64, cavity_volume));
+                                 c.pebble_count, c.kind_names.empty() ? "" : " of the kinds' mix",
+                                 solid / 0.64, cavity_volume));
 }
 
 }  // namespace
+
+double largest_pebble_radius(const DemCase& c) {
+  return c.pebble.max_radius() / (1.0 + c.pebble.radius_spread);
+}
 
 DemCase read_dem_case(const CaseFile& file) {
   const Table root = file.root();
@@ -326,7 +405,10 @@ DemCase read_dem_case(const CaseFile& file) {
   const Table pebbles = root.table("pebbles"), d = root.table("dem");
   const bool from_file = d.table("insertion").string("method", "random") == "file";
   read_pebbles(root, pebbles, from_file, c);
+  read_kinds(pebbles, from_file, c);  // before [dem]'s time step: it takes the kinds' radii
   read_dem(d, c);
+  read_kind_contacts(pebbles, c);
+  check_width(file, pebbles, c);
   read_insertion(d.table("insertion"), pebbles, from_file, c);
   read_settle(d, d.table("settle"), c);
   const Table b = root.table("buoyancy");
@@ -334,7 +416,7 @@ DemCase read_dem_case(const CaseFile& file) {
   c.buoyancy.fluid_density = b.number("fluid_density", 1950.0, bounds::density);
 
   read_output(root.table("output"), c);
-  check_fit(file, pebbles, c);
+  check_volume(pebbles, c);
   check_size(c, pebbles);
   return c;
 }
@@ -364,6 +446,26 @@ std::string contact_toml(const char* table, const dem::ContactSettings& s) {
       table, damping_name(s.damping), tangential_name(s.tangential), s.restitution,
       friction_toml(s), s.stiffness_ratio, dem::friction_caps().name(s.friction_cap));
 }
+/// kind_seed and the [pebbles.kindN] tables (none without kinds).
+std::string kinds_toml(const DemCase& c) {
+  if (c.kind_names.empty()) return "";
+  std::string o = fmt::format("kind_seed = {}\n", c.pebble.kind_seed);
+  for (std::size_t k = 0; k < c.kind_names.size(); ++k) {
+    const auto& m = c.dem.kind_materials[k];
+    const auto& e = c.dem.kind_contacts[k];
+    o += fmt::format(
+        "\n[pebbles.kind{}]\nname = \"{}\"\nfraction = {}\nradius = {}\ndensity = {}\n"
+        "youngs_modulus = {}\npoisson_ratio = {}\nrestitution = {}\nwall_restitution = {}\n",
+        k + 1, c.kind_names[k], c.pebble.fractions[k], c.pebble.kinds[k].radius,
+        c.pebble.kinds[k].density, m.youngs_modulus, m.poisson_ratio, e.restitution,
+        e.wall_restitution);
+    if (c.dem.pebble_contact.friction_table.empty())
+      o += fmt::format("friction = {}\n", e.friction);
+    if (c.dem.wall_contact.friction_table.empty())
+      o += fmt::format("wall_friction = {}\n", e.wall_friction);
+  }
+  return o;
+}
 }  // namespace
 
 std::string resolved_toml(const DemCase& c) {
@@ -384,16 +486,20 @@ std::string resolved_toml(const DemCase& c) {
       "{}\npoisson_ratio = {}\n",
       c.pebble_count, c.pebble.radius, c.pebble.radius_spread, c.pebble.density,
       c.dem.pebble_material.youngs_modulus, c.dem.pebble_material.poisson_ratio);
+  o += kinds_toml(c);
   o += fmt::format("\n[walls]\nyoungs_modulus = {}\npoisson_ratio = {}\n",
                    c.dem.wall_material.youngs_modulus, c.dem.wall_material.poisson_ratio);
   o += fmt::format(
       "\n[dem]\ntime_step = {:.6g}\ngravity = [{}, {}, {}]\nskin = {}\nsort_interval = {}\nsimd = "
       "\"{}\"\n",
       c.dem.time_step, c.dem.gravity.x, c.dem.gravity.y, c.dem.gravity.z,
-      c.dem.skin > 0 ? c.dem.skin : 0.2 * c.pebble.radius * (1 - c.pebble.radius_spread),
-      c.dem.sort_interval, dem::simd_target_name(c.dem.simd));
+      c.dem.skin > 0 ? c.dem.skin : 0.2 * min_pebble_radius(c), c.dem.sort_interval,
+      dem::simd_target_name(c.dem.simd));
   if (c.dem.temperature > 0.0) o += fmt::format("temperature = {}\n", c.dem.temperature);
   o += contact_toml("dem.contact", c.dem.pebble_contact);
+  if (!c.kind_names.empty())
+    o +=
+        fmt::format("kind_pair_rule = \"{}\"\n", dem::kind_pair_rules().name(c.dem.kind_pair_rule));
   o += contact_toml("dem.wall_contact", c.dem.wall_contact);
   o += fmt::format(
       "\n[dem.insertion]\nmethod = \"{}\"\nfile = \"{}\"\nz_min = {}\nz_max = {}\ninitial_speed = "
@@ -419,15 +525,17 @@ std::string resolved_toml(const DemCase& c) {
   o += "]\n";
 
   // Derived numbers.
-  const double r_min = c.pebble.radius * (1.0 - c.pebble.radius_spread);
-  const double rayleigh = dem::rayleigh_time_step(r_min, c.pebble.density, c.dem.pebble_material);
+  const double rayleigh = case_rayleigh_step(c);
   const double mass = c.pebble.density * sphere_volume(c.pebble.radius);
-  const double solid = static_cast<double>(c.pebble_count) * sphere_volume(c.pebble.radius);
+  const double solid = static_cast<double>(c.pebble_count) * mean_pebble_volume(c);
   o += "\n# --- derived ---\n";
   o += fmt::format("# Rayleigh time step           {:.4g} s (stable limit 0.3x = {:.4g} s)\n",
                    rayleigh, dem::max_time_step_fraction * rayleigh);
   o += fmt::format("# time step / Rayleigh         {:.3f}\n", c.dem.time_step / rayleigh);
-  o += fmt::format("# pebble mass                  {:.4g} kg\n", mass);
+  if (c.kind_names.empty()) o += fmt::format("# pebble mass                  {:.4g} kg\n", mass);
+  for (std::size_t k = 0; k < c.kind_names.size(); ++k)
+    o += fmt::format("# pebble mass of kind {:<8} {:.4g} kg\n", c.kind_names[k],
+                     c.pebble.kinds[k].density * sphere_volume(c.pebble.kinds[k].radius));
   o += fmt::format("# solid volume                 {:.4g} m^3\n", solid);
   o += fmt::format("# bed volume at packing 0.61   {:.4g} m^3 (cavity {:.4g} m^3)\n", solid / 0.61,
                    c.cavity.volume());

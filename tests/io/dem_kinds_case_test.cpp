@@ -1,0 +1,105 @@
+// The [pebbles.kindN] keys of a DEM case: per-kind restitution and friction with their defaults
+// and errors, and the bed-fit checks with the kinds' radii (docs/case-file.md).
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "../support/test_cases.hpp"
+#include "core/error.hpp"
+#include "io/dem_case.hpp"
+
+using namespace pebsim;
+
+namespace {
+io::DemCase read(const std::string& extra) {
+  return io::read_dem_case(
+      io::CaseFile::from_string(std::string(pebsim::testing::tiny_dem_case) + extra, "kinds.toml"));
+}
+
+std::string error_of(const std::string& extra) {
+  try {
+    read(extra);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const char* const two_kinds =
+    "[pebbles.kind1]\nname = \"fuel\"\nfraction = 0.5\n"
+    "[pebbles.kind2]\nname = \"graphite\"\nfraction = 0.5\n";
+}  // namespace
+
+TEST(DemKindsCase, KindContactsDefaultToTheSingleKindsValues) {
+  const io::DemCase c =
+      read(std::string("[dem.contact]\nrestitution = 0.4\nfriction = 0.3\n[dem.wall_contact]\n"
+                       "restitution = 0.7\nfriction = 0.25\n") +
+           two_kinds +
+           "restitution = 0.9\nfriction = 0.5\nwall_restitution = 0.6\n"
+           "wall_friction = 0.1\n");
+  ASSERT_EQ(c.dem.kind_contacts.size(), 2u);
+  const auto& a = c.dem.kind_contacts[0];
+  EXPECT_EQ(a.restitution, 0.4);
+  EXPECT_EQ(a.friction, 0.3);
+  EXPECT_EQ(a.wall_restitution, 0.7);
+  EXPECT_EQ(a.wall_friction, 0.25);
+  const auto& b = c.dem.kind_contacts[1];
+  EXPECT_EQ(b.restitution, 0.9);
+  EXPECT_EQ(b.friction, 0.5);
+  EXPECT_EQ(b.wall_restitution, 0.6);
+  EXPECT_EQ(b.wall_friction, 0.1);
+  EXPECT_EQ(c.dem.kind_pair_rule, dem::KindPairRule::mean);
+  EXPECT_EQ(read(std::string("[dem.contact]\nkind_pair_rule = \"minimum\"\n") + two_kinds)
+                .dem.kind_pair_rule,
+            dem::KindPairRule::minimum);
+  EXPECT_TRUE(read("").dem.kind_contacts.empty());  // no kinds: nothing per kind
+  // The resolved TOML carries the kinds and reads back to the same values.
+  const io::DemCase r =
+      io::read_dem_case(io::CaseFile::from_string(io::resolved_toml(c), "resolved.toml"));
+  ASSERT_EQ(r.kind_names.size(), 2u);
+  EXPECT_EQ(r.kind_names[1], "graphite");
+  EXPECT_EQ(r.dem.kind_contacts[1].wall_friction, 0.1);
+  EXPECT_EQ(r.dem.kind_contacts[0].restitution, 0.4);
+}
+
+TEST(DemKindsCase, BadKindContactsNameTheKey) {
+  const std::string e1 = error_of(std::string(two_kinds) + "restitution = 0.0\n");
+  EXPECT_NE(e1.find("[pebbles.kind2] restitution"), std::string::npos) << e1;
+  const std::string e2 = error_of(std::string(two_kinds) + "wall_friction = -0.1\n");
+  EXPECT_NE(e2.find("[pebbles.kind2] wall_friction"), std::string::npos) << e2;
+  const std::string e3 = error_of(std::string("[dem]\ntemperature = 600.0\n[dem.contact]\n"
+                                              "friction_table = [[300.0, 0.5]]\n") +
+                                  two_kinds + "friction = 0.3\n");
+  EXPECT_NE(e3.find("[pebbles.kind2] friction"), std::string::npos) << e3;
+  EXPECT_NE(e3.find("friction_table"), std::string::npos) << e3;
+  const std::string e4 =
+      error_of(std::string("[dem.contact]\nkind_pair_rule = \"max\"\n") + two_kinds);
+  EXPECT_NE(e4.find("kind_pair_rule"), std::string::npos) << e4;
+}
+
+// The bed-fit checks take each kind's radius: in the tiny case's cylinder of radius 0.2 m, a kind
+// of radius 0.12 m is wider than the wall radius allows (the [pebbles] radius, 0.03 m, fits), and
+// 18 of 20 pebbles of radius 0.1 m need more bed than the 0.075 m^3 cavity; a mix of 5 and 3 cm
+// pebbles fits.
+TEST(DemKindsCase, TheBedFitChecksTakeTheKindsRadii) {
+  const std::string wide = error_of(
+      "[pebbles.kind1]\nfraction = 0.5\n[pebbles.kind2]\nname = \"big\"\nfraction = "
+      "0.5\nradius = 0.12\n");
+  EXPECT_NE(wide.find("[pebbles.kind2] radius = 0.12"), std::string::npos) << wide;
+  EXPECT_NE(wide.find("kind 'big'"), std::string::npos) << wide;
+  EXPECT_NE(wide.find("narrowest wall radius 0.2 m"), std::string::npos) << wide;
+  const std::string full =
+      error_of("[pebbles.kind1]\nfraction = 0.1\n[pebbles.kind2]\nfraction = 0.9\nradius = 0.1\n");
+  EXPECT_NE(full.find("[pebbles] count = 20"), std::string::npos) << full;
+  EXPECT_NE(full.find("kinds' mix"), std::string::npos) << full;
+  const io::DemCase fits =
+      read("[pebbles.kind1]\nfraction = 0.5\nradius = 0.05\n[pebbles.kind2]\nfraction = 0.5\n");
+  EXPECT_EQ(fits.pebble.max_radius(), 0.05);
+  EXPECT_EQ(io::largest_pebble_radius(fits), 0.05);
+  EXPECT_NEAR(fits.insertion.region.z_min, 0.075, 1e-15);  // 1.5 radii of the largest kind
+  EXPECT_NEAR(fits.insertion.region.z_max, 0.6 - 0.075, 1e-15);
+  // The default skin is a fifth of the smallest kind's radius (resolved TOML).
+  const io::DemCase small =
+      read("[pebbles.kind1]\nfraction = 0.5\nradius = 0.01\n[pebbles.kind2]\nfraction = 0.5\n");
+  EXPECT_NE(io::resolved_toml(small).find("skin = 0.002\n"), std::string::npos);
+}
