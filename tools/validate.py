@@ -357,7 +357,9 @@ SECTIONS = {
 def stamp(pebsim, threads):
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
                             text=True).stdout.strip() or "unknown"
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT,
+    # docs/validation.md itself is rewritten section by section: not a local change of the code.
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ".",
+                            ":(exclude)docs/validation.md"], cwd=ROOT,
                            capture_output=True, text=True).stdout.strip()
     cpu = platform.processor() or platform.machine()
     try:
