@@ -60,15 +60,19 @@ ExchangeReport Coupler::exchange(dem::DemSystem& sys, FieldUpdate update, double
   velocity_z_ = map_.pebble_velocity_z;
   const bool books = settings_.mode == CouplingSettings::Mode::transient;
   map_pebble_power(p);
+  if (books && solver_) count_inserted(p);
   if (update == FieldUpdate::steady || !solver_) {
     solve_fresh();
     r.solve = solver_->solve_steady();
     if (books) {  // the books start here: every pebble's heat from the steady fields
       pebble_heat_.clear();
       books_ = {};
+      inserted_volume_.clear();
+      inserted_ids_.clear();
       distribute_solid_heat(p);
     }
   } else if (update == FieldUpdate::advance && time_step > 0.0) {
+    if (books) set_old_level_with_inserted();
     solver_->set_porosity(porosity_, solid_fraction_);
     if (!cell_power_.empty()) solver_->set_power(cell_power_);
     solver_->set_pebble_velocity(velocity_r_, velocity_z_);
@@ -105,6 +109,38 @@ ExchangeReport Coupler::exchange(dem::DemSystem& sys, FieldUpdate update, double
   r.index = ++index_;
   r.wall_time_s = timer.seconds();
   return r;
+}
+
+void Coupler::count_inserted(const dem::ParticleSet& p) {
+  inserted_volume_.resize(static_cast<std::size_t>(grid_.cell_count()), 0.0);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (pebble_heat_.count(p.id[i]) || !inserted_ids_.insert(p.id[i]).second) continue;
+    for (auto k = map_.offset[i]; k < map_.offset[i + 1]; ++k)
+      inserted_volume_[map_.cell[k]] += map_.volume[k];
+  }
+}
+
+void Coupler::set_old_level_with_inserted() {
+  if (inserted_ids_.empty()) return;
+  // The fields still hold the last solve's porosity and solid fraction (set_porosity comes next).
+  const fluid::Fields& f = solver_->fields();
+  std::vector<double> porosity = f.porosity, solid = f.solid_fraction;
+  if (solid.empty())
+    for (std::size_t c = 0; c < porosity.size(); ++c) solid.push_back(1.0 - porosity[c]);
+  const double t_in = fluid_.flow.inlet_temperature;
+  for (int c = 0; c < grid_.cell_count(); ++c) {
+    const double v = inserted_volume_[static_cast<std::size_t>(c)];
+    if (!(v > 0.0) || !grid_.active(c)) continue;
+    solid[c] += v / grid_.volume(c);
+    const double eps = std::clamp(1.0 - solid[c], settings_.min_porosity, settings_.max_porosity);
+    const fluid::CoolantState s = fluid_.coolant.at(f.fluid_temperature[c]);
+    books_.displaced_fluid_j += (porosity[c] - eps) * s.density * s.specific_heat *
+                                (f.fluid_temperature[c] - t_in) * grid_.volume(c);
+    porosity[c] = eps;
+  }
+  solver_->set_old_porosity(std::move(porosity), std::move(solid));
+  inserted_volume_.assign(inserted_volume_.size(), 0.0);
+  inserted_ids_.clear();
 }
 
 double Coupler::pebble_heat(std::int64_t id) const {

@@ -17,6 +17,7 @@
 #include <memory>
 #include <ostream>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include "coupling/cell_map.hpp"
@@ -100,7 +101,10 @@ class Coupler {
   struct HeatBooks {
     double pebbles_j = 0.0;   ///< sum of the pebbles' heat now
     double inserted_j = 0.0;  ///< heat brought in by pebbles new since the first solve
-    double removed_j = 0.0;   ///< heat carried out by pebbles that left the bed
+    /// Coolant heat of the volume those pebbles took at the old level (counted in at the old
+    /// level's porosity, docs/coupling.md "Insertion in a transient run").
+    double displaced_fluid_j = 0.0;
+    double removed_j = 0.0;  ///< heat carried out by pebbles that left the bed
   };
   const HeatBooks& heat_books() const { return books_; }
   /// The heat of pebble `id` [J] (0 when it has none yet).
@@ -121,6 +125,12 @@ class Coupler {
   /// Shares each cell's new solid heat among its pebbles by their heat weights (a lone pebble
   /// keeps its heat).
   void distribute_solid_heat(const dem::ParticleSet& p);
+  /// Transient: adds the pieces of the pebbles new since the last solve (not yet counted) to
+  /// inserted_volume_, at their positions now (their insertion).
+  void count_inserted(const dem::ParticleSet& p);
+  /// Transient, before an advance: the last solve's porosity and solid fraction with the
+  /// inserted pebbles counted in, handed to the solver as the old level; clears the count.
+  void set_old_level_with_inserted();
   /// With set_pebble_power: the pebble powers and cell power of map_ for `p`.
   void map_pebble_power(const dem::ParticleSet& p);
 
@@ -136,6 +146,8 @@ class Coupler {
   double last_pressure_drop_ = 0.0;
   std::unordered_map<std::int64_t, double> pebble_heat_;  ///< transient: id -> heat [J]
   HeatBooks books_;
+  std::vector<double> inserted_volume_;            ///< per cell [m^3], since the last solve
+  std::unordered_set<std::int64_t> inserted_ids_;  ///< the pebbles counted in it
   std::vector<double> power_by_id_, pebble_power_, cell_power_;
 };
 

@@ -91,7 +91,8 @@ struct FlowSolver::Impl {
   PowerShape power;
   TimeLevel old;                              ///< previous time level (transient steps)
   std::vector<double> next_old_solid_energy;  ///< set_old_solid_energy's, for the next step
-  double last_dt = 0.0;                       ///< of the last solve (0: steady)
+  std::vector<double> next_old_porosity, next_old_solid_fraction;  ///< set_old_porosity's
+  double last_dt = 0.0;  ///< of the last solve (0: steady)
 
   Impl(const Grid& g, const FluidSettings& s)
       : network(with_drag_laws(build_network(g, s.flow.direction), g, s)),
@@ -231,6 +232,19 @@ SolveReport FlowSolver::solve_steady() {
   return r;
 }
 
+void FlowSolver::set_old_porosity(std::vector<double> porosity,
+                                  std::vector<double> solid_fraction) {
+  if (static_cast<int>(porosity.size()) != grid_.cell_count() ||
+      (!solid_fraction.empty() && solid_fraction.size() != porosity.size()))
+    fail("set_old_porosity: {} / {} values for {} cells", porosity.size(), solid_fraction.size(),
+         grid_.cell_count());
+  for (int c = 0; c < grid_.cell_count(); ++c)
+    if (!(porosity[c] > 0.0 && porosity[c] <= 1.0))
+      fail("set_old_porosity: porosity {} in cell {} is outside (0, 1]", porosity[c], c);
+  impl_->next_old_porosity = std::move(porosity);
+  impl_->next_old_solid_fraction = std::move(solid_fraction);
+}
+
 void FlowSolver::set_old_solid_energy(std::vector<double> energy) {
   if (static_cast<int>(energy.size()) != grid_.cell_count())
     fail("set_old_solid_energy: {} values for {} cells", energy.size(), grid_.cell_count());
@@ -251,6 +265,10 @@ SolveReport FlowSolver::step(double dt) {
   old.solid_temperature = fields_.solid_temperature;
   if (old.porosity.empty())
     old.porosity = fields_.porosity, old.solid_fraction = fields_.solid_fraction;
+  if (!impl_->next_old_porosity.empty()) {  // set_old_porosity's, for this step only
+    old.porosity = std::exchange(impl_->next_old_porosity, {});
+    old.solid_fraction = std::exchange(impl_->next_old_solid_fraction, {});
+  }
   old.density.resize(grid_.cell_count());
   for (int c = 0; c < grid_.cell_count(); ++c)
     old.density[c] = settings_.coolant.at(fields_.fluid_temperature[c]).density;

@@ -70,6 +70,11 @@ class FlowSolver {
   /// only, in place of (1 - eps_old) rho_s h_s(T_s,old) V: in a coupled run the pebbles' heat
   /// mapped to the cells at their new positions (coupler.hpp), so moving pebbles carry it.
   void set_old_solid_energy(std::vector<double> energy);
+  /// The previous level's porosity and true solid fraction for the next step() only, in place of
+  /// the last solve's: in a coupled run, the pebbles inserted since then counted in at the old
+  /// level too, so that their appearance is not a displacement of coolant (docs/coupling.md,
+  /// "Insertion in a transient run"). Both the mass and the fluid heat storage use it.
+  void set_old_porosity(std::vector<double> porosity, std::vector<double> solid_fraction);
   /// The heat stored in each cell now (energy.hpp's stored_heat at the current porosity).
   StoredHeat stored_heat() const;
 
