@@ -390,7 +390,14 @@ class CoupledRun {
       summary_.coolant = io::coolant_summary(coupler_.solver(), last_.solve);
       for (const auto& e : summary_.coolant->flow.closure_ranges) spdlog::warn("{}", describe(e));
     }
-    if (status_ == io::RunStatus::not_converged)
+    if (status_ == io::RunStatus::not_converged && !drift_.covered)
+      summary_.error = fmt::format(
+          "the coupled steady state was not reached by dem.settle.max_time = {} s: the packed "
+          "bed's exchanges did not yet span one [coupling] convergence_window of {} s, so no "
+          "drift could be judged; results and a checkpoint are in '{}': resume with --restart "
+          "and a larger max_time, or shorten convergence_window",
+          c_.settle.max_time, cs.convergence_window, folder_->path().string());
+    else if (status_ == io::RunStatus::not_converged)
       summary_.error = fmt::format(
           "the coupled steady state was not reached by dem.settle.max_time = {} s: over the "
           "last {} s window the largest kinetic energy per pebble was {:.3g} J (tolerance "
