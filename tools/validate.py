@@ -343,6 +343,7 @@ SECTIONS = {
     "flow-cases": (False, flow_cases),
     "grid-convergence": (False, grid_convergence),
     "mini": (False, lambda a: coupled(a, "mini", "cases/mini/fhr-coupled.toml")),
+    "mini-helium": (False, lambda a: coupled(a, "mini-helium", "cases/mini/htr10-coupled.toml")),
     "default": (False, lambda a: coupled(a, "default", "cases/coupled-default.toml")),
     "case1": (True, lambda a: coupled(a, "case1", "cases/fhr-case1.toml", "case1")),
     "case2": (True, lambda a: coupled(a, "case2", "cases/fhr-case2.toml", "case2")),

@@ -2,6 +2,7 @@
 // expectations (DESIGN: every case has a mini twin that CI runs in seconds).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -46,4 +47,27 @@ TEST(MiniCases, DemSettleTwinTimesItsDensePhase) {
   EXPECT_GT(s["bulk_packing_fraction"].get<double>(), 0.5);
   EXPECT_LT(s["bulk_packing_fraction"].get<double>(), 0.66);
   EXPECT_LT(s["max_overlap_over_radius"].get<double>(), 0.01);
+}
+
+// The helium twin (issue 13, cases/mini/htr10-coupled.toml): graphite pebbles fall onto the
+// outlet screen and the helium flows down through the bed. The mixed outlet is the energy
+// balance's (helium's c_p is a constant 5195 J/(kg K) in KTA 3102.1), the inlet density KTA
+// 3102.1's at 250 C and 3.0 MPa, rho = 48.14 p / T / (1 + 0.4446 p / T^1.2) (p in bar).
+TEST(MiniCases, HeliumTwinFillsByGravityAndBalancesItsEnergy) {
+  const auto s = run_case("htr10-coupled");
+  EXPECT_EQ(s["status"], "completed");
+  EXPECT_EQ(s["pebbles"], 480);
+  EXPECT_NEAR(s["bed_bottom_z_m"].get<double>(), 0.0, 3e-3);  // resting on the floor
+  EXPECT_GT(s["bed_top_z_m"].get<double>(), 0.5);             // a free surface, a plenum above
+  EXPECT_LT(s["bed_top_z_m"].get<double>(), 0.7);
+  const double p = 30.0, t_in = 523.15;
+  EXPECT_NEAR(s["coolant_density_max_kg_m3"].get<double>(),
+              48.14 * p / t_in / (1.0 + 0.4446 * p / std::pow(t_in, 1.2)), 1e-4);
+  const double power = s["power_w"].get<double>(), loss = s["wall_heat_loss_w"].get<double>();
+  EXPECT_NEAR(power, 1.63e5, 1e-6 * 1.63e5);
+  const double rise = (power - loss) / (0.307 * 5195.0);
+  EXPECT_NEAR(s["outlet_mixed_temperature_k"].get<double>(), t_in + rise, 1e-3 * rise);
+  EXPECT_LT(s["energy_balance_relative_error"].get<double>(), 1e-8);
+  EXPECT_GT(s["max_fuel_temperature_k"].get<double>(),
+            s["max_pebble_surface_temperature_k"].get<double>());
 }
