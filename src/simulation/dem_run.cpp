@@ -57,14 +57,20 @@ io::DensePhaseSummary timed_dense_phase(dem::DemSystem& sys, std::int64_t steps,
   return d;
 }
 
-/// The summary of a run that ends inside a stage (interrupted or failed): its status is set by
-/// the caller; the bed is summarised as it stands.
-void write_early_summary(io::RunSummary& summary, const dem::DemSystem& sys, const io::DemCase& c,
-                         const Timer& wall, io::OutputFolder& folder) {
+/// The clock and the bed of `summary` as they stand now.
+void summarize_bed(io::RunSummary& summary, const dem::DemSystem& sys, const io::DemCase& c,
+                   const Timer& wall) {
   summary.simulated_time_s = sys.time();
   summary.wall_time_s = wall.seconds();
   summary.bed = io::bed_summary(sys, c.cavity, io::largest_pebble_radius(c), summary.wall_time_s,
                                 c.kind_names);
+}
+
+/// The summary of a run that ends inside a stage (interrupted or failed): its status is set by
+/// the caller; the bed is summarised as it stands.
+void write_early_summary(io::RunSummary& summary, const dem::DemSystem& sys, const io::DemCase& c,
+                         const Timer& wall, io::OutputFolder& folder) {
+  summarize_bed(summary, sys, c, wall);
   io::write_summary(folder.file("summary.json"), summary);
 }
 
@@ -140,10 +146,7 @@ io::RunSummary run_dem_case(const io::DemCase& c, const RunOptions& options) {
   const FinishingScope finishing;
   out.final_state(sys, c.cavity);
   summary.status = stop_requested() ? io::RunStatus::interrupted : io::RunStatus::completed;
-  summary.simulated_time_s = sys.time();
-  summary.wall_time_s = wall.seconds();
-  summary.bed = io::bed_summary(sys, c.cavity, io::largest_pebble_radius(c), summary.wall_time_s,
-                                c.kind_names);
+  summarize_bed(summary, sys, c, wall);
   summary.bed->settled = settled_step >= 0;
   summary.bed->memory_bytes_per_pebble = sys.memory_bytes_per_pebble();
   summary.cavity = io::cavity_summary(c.cavity);
