@@ -12,17 +12,11 @@ using namespace pebsim;
 
 namespace {
 io::DemCase read(const std::string& extra) {
-  return io::read_dem_case(
-      io::CaseFile::from_string(std::string(pebsim::testing::tiny_dem_case) + extra, "kinds.toml"));
+  return pebsim::testing::read_tiny_dem_case(extra, "kinds.toml");
 }
 
 std::string error_of(const std::string& extra) {
-  try {
-    read(extra);
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "(no error)";
+  return pebsim::testing::tiny_dem_case_error(extra, "kinds.toml");
 }
 
 const char* const two_kinds =

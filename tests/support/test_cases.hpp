@@ -1,9 +1,13 @@
 #pragma once
-/// What several tests share: the tiny valid DEM case, a scratch folder per test file, the run
-/// options of the in-process runs, and the sanitizer slack of the latency bounds.
+/// What several tests share: the tiny valid DEM case (and reading it with extra lines), a scratch
+/// folder per test file, the run options of the in-process runs, and the sanitizer slack of the
+/// latency bounds.
 #include <filesystem>
 #include <string>
 
+#include "core/error.hpp"
+#include "io/case_file.hpp"
+#include "io/dem_case.hpp"
 #include "simulation/dem_run.hpp"
 
 namespace pebsim::testing {
@@ -23,6 +27,23 @@ max_time = 0.05
 [output]
 figures = false
 )";
+
+/// The tiny case with `extra` appended, read as the file `name`.
+inline io::DemCase read_tiny_dem_case(const std::string& extra,
+                                      const std::string& name = "tiny.toml") {
+  return io::read_dem_case(io::CaseFile::from_string(std::string(tiny_dem_case) + extra, name));
+}
+
+/// The error message of reading the tiny case with `extra` ("(no error)" when it reads).
+inline std::string tiny_dem_case_error(const std::string& extra,
+                                       const std::string& name = "tiny.toml") {
+  try {
+    read_tiny_dem_case(extra, name);
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
 
 /// `name` inside the temporary folder `folder` (created).
 inline std::filesystem::path scratch_path(const std::string& folder, const std::string& name) {
