@@ -81,7 +81,15 @@ ExchangeReport Coupler::exchange(dem::DemSystem& sys, FieldUpdate update, double
       books_ = {};
       inserted_volume_.clear();
       inserted_ids_.clear();
-      distribute_solid_heat(p);
+      step_store_.reset();
+      if (store_) {
+        start_profiles(p, store_->powers(p, map_, solver_->fields()), true);
+        books_.pebbles_j = 0.0;
+        for (const std::int64_t id : p.id)
+          books_.pebbles_j += pebble_heat_[id] = store_->heat(id, fluid_.flow.inlet_temperature);
+      } else {
+        distribute_solid_heat(p);
+      }
     }
   } else if (update == FieldUpdate::advance && time_step > 0.0) {
     if (books) set_old_level_with_inserted();
@@ -89,9 +97,23 @@ ExchangeReport Coupler::exchange(dem::DemSystem& sys, FieldUpdate update, double
     if (!cell_power_.empty()) solver_->set_power(cell_power_);
     solver_->set_pebble_velocity(velocity_r_, velocity_z_);
     solver_->set_pebble_diameter(diameter_);
+    std::unique_ptr<ProfileSolidStore> profiles;
+    if (books && store_) {  // the step's power; new pebbles start at the old level's T_s
+      std::vector<double> power = store_->powers(p, map_, solver_->fields());
+      start_profiles(p, power, false);
+      profiles =
+          std::make_unique<ProfileSolidStore>(*store_, map_, p, std::move(power), time_step,
+                                              fluid_.flow.inlet_temperature, grid_.cell_count());
+    }
     if (books) solver_->set_old_solid_energy(mapped_solid_heat(p));
+    solver_->set_solid_store(profiles.get());
     r.solve = solver_->step(time_step);
-    if (books) distribute_solid_heat(p);
+    if (profiles) {
+      step_profiles(p, *profiles, time_step);
+      step_store_ = std::move(profiles);
+    } else if (books) {
+      distribute_solid_heat(p);
+    }
   }
   const auto& f = solver_->fields();
   const FluidForces ff =
@@ -156,6 +178,21 @@ void Coupler::set_old_level_with_inserted() {
   inserted_ids_.clear();
 }
 
+void Coupler::start_profiles(const dem::ParticleSet& p, const std::vector<double>& power,
+                             bool all) {
+  const std::vector<double> surface = pebble_temperatures(map_, solver_->fields());
+  store_->start(p.id, surface, power, all);
+}
+
+void Coupler::step_profiles(const dem::ParticleSet& p, const ProfileSolidStore& store, double dt) {
+  const fluid::Fields& f = solver_->fields();  // the new level
+  store_->step(store.ids(), store.surfaces(f), store.power(), dt);
+  const double t_in = fluid_.flow.inlet_temperature;
+  for (const std::int64_t id : store.ids()) pebble_heat_[id] = store_->heat(id, t_in);
+  books_.pebbles_j = 0.0;
+  for (const std::int64_t id : p.id) books_.pebbles_j += pebble_heat_.at(id);
+}
+
 double Coupler::pebble_heat(std::int64_t id) const {
   const auto it = pebble_heat_.find(id);
   return it == pebble_heat_.end() ? 0.0 : it->second;
@@ -175,6 +212,9 @@ std::vector<double> Coupler::mapped_solid_heat(const dem::ParticleSet& p) {
     double q = 0.0;
     if (const auto it = pebble_heat_.find(p.id[i]); it != pebble_heat_.end()) {
       q = it->second;
+    } else if (store_) {  // new since the last solve: its profile, started at the old T_s
+      q = store_->heat(p.id[i], t_in);
+      books_.inserted_j += q;
     } else {  // new since the last solve: the heat of its cells' solid at the old T_s
       for (auto k = b; k < e; ++k)
         q += map_.volume[k] * fluid_.pebble.density *

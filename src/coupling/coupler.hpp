@@ -22,6 +22,7 @@
 
 #include "coupling/cell_map.hpp"
 #include "coupling/fluid_force.hpp"
+#include "coupling/pebble_store.hpp"
 #include "dem/dem_system.hpp"
 #include "fluid/flow_solver.hpp"
 
@@ -97,6 +98,15 @@ class Coupler {
   /// set_pebble_power).
   const std::vector<double>& pebble_power() const { return pebble_power_; }
 
+  /// Transient mode: the pebbles' temperature profiles are the solid's heat store
+  /// (pebble_store.hpp; not owned, must outlive the coupler): each pebble's heat is its profile's
+  /// heat content, started steady at the first solve (and for a pebble new since the last solve,
+  /// at the old level's T_s), and the profiles are stepped here at every advance. Null (the
+  /// default): the lumped store, each pebble's share of its cells' (1 - eps) rho_s h_s(T_s) V.
+  /// Set before the first exchange.
+  void set_pebble_store(PebbleStore* store) { store_ = store; }
+  bool has_pebble_store() const { return store_ != nullptr; }
+
   /// Steady mode: whether the solves include the energy equations (CouplingSettings::
   /// heat_during_fill: off during the fill); from the next solve on.
   void set_heat(bool on) { heat_ = on; }
@@ -139,6 +149,12 @@ class Coupler {
   /// Shares each cell's new solid heat among its pebbles by their heat weights (a lone pebble
   /// keeps its heat).
   void distribute_solid_heat(const dem::ParticleSet& p);
+  /// With a pebble store: steady profiles for the pebbles of `p` without one (`all`: for every
+  /// pebble) at the surface temperatures of the solver's fields and the powers `power`.
+  void start_profiles(const dem::ParticleSet& p, const std::vector<double>& power, bool all);
+  /// With a pebble store, after the solve: steps the profiles of `store` at the new surface
+  /// temperatures and takes every pebble's heat from them (a lone pebble keeps its profile).
+  void step_profiles(const dem::ParticleSet& p, const ProfileSolidStore& store, double dt);
   /// Transient: adds the pieces of the pebbles new since the last solve (not yet counted) to
   /// inserted_volume_, at their positions now (their insertion).
   void count_inserted(const dem::ParticleSet& p);
@@ -164,6 +180,8 @@ class Coupler {
   std::vector<double> last_porosity_, last_temperature_;
   double last_pressure_drop_ = 0.0;
   std::unordered_map<std::int64_t, double> pebble_heat_;  ///< transient: id -> heat [J]
+  PebbleStore* store_ = nullptr;                          ///< set_pebble_store
+  std::unique_ptr<ProfileSolidStore> step_store_;         ///< the last step's (the solver's books)
   HeatBooks books_;
   std::vector<double> inserted_volume_;            ///< per cell [m^3], since the last solve
   std::unordered_set<std::int64_t> inserted_ids_;  ///< the pebbles counted in it

@@ -76,6 +76,8 @@ void add_cell_terms(const Problem& p, const Fields& f, const EnergyCoefficients&
   const Grid& g = p.grid;
   const Network& net = p.network;
   const double t_ref = p.settings.flow.inlet_temperature;
+  std::vector<double> store_a, store_b;  // E_s = a + b (T_s - T_in) from outside (solid_store.hpp)
+  if (dt > 0.0 && old.solid_store) old.solid_store->linearise(f, store_a, store_b);
   for (int c = 0; c < g.cell_count(); ++c) {
     if (net.unknown[c] < 0) continue;
     const int fl = fluid_row(net, c), so = solid_row(net, c);
@@ -110,6 +112,11 @@ void add_cell_terms(const Problem& p, const Fields& f, const EnergyCoefficients&
       rhs[fl] += old.fluid_energy[c] / dt;
       if (!solid) {
         rhs[fl] += old.solid_energy[c] / dt;
+        continue;
+      }
+      if (old.solid_store) {  // the pebbles' own heat after the step, affine in T_s
+        t.emplace_back(so, so, store_b[c] / dt);
+        rhs[so] += (old.solid_energy[c] - store_a[c]) / dt;
         continue;
       }
       const double ms = (1.0 - f.porosity[c]) * p.settings.pebble.density * g.volume(c) / dt;
@@ -165,19 +172,22 @@ double solid_enthalpy(const PebbleMaterial& m, double T, double T_ref) {
 }
 
 StoredHeat stored_heat(const Problem& p, const Fields& f, const std::vector<double>& porosity,
-                       const std::vector<double>& solid_fraction) {
+                       const std::vector<double>& solid_fraction, SolidStore* store) {
   const Grid& g = p.grid;
   const double t_ref = p.settings.flow.inlet_temperature;
   const auto props = cell_properties(g, p.settings, f);
   StoredHeat h{std::vector<double>(g.cell_count(), 0.0), std::vector<double>(g.cell_count(), 0.0)};
+  std::vector<double> a, b;
+  if (store) store->linearise(f, a, b);
   for (int c = 0; c < g.cell_count(); ++c) {
     if (p.network.unknown[c] < 0) continue;
     h.fluid[c] = porosity[c] * props[c].density * props[c].specific_heat *
                  (f.fluid_temperature[c] - t_ref) * g.volume(c);
     const double s = solid_fraction.empty() ? 1.0 - porosity[c] : solid_fraction[c];
-    if (s >= min_solid_fraction)  // no solid phase: no solid heat (T_s is a placeholder there)
-      h.solid[c] = (1.0 - porosity[c]) * p.settings.pebble.density * g.volume(c) *
-                   solid_enthalpy(p.settings.pebble, f.solid_temperature[c], t_ref);
+    if (!(s >= min_solid_fraction)) continue;  // no solid phase: no solid heat (T_s a placeholder)
+    h.solid[c] = store ? a[c] + b[c] * (f.solid_temperature[c] - t_ref)
+                       : (1.0 - porosity[c]) * p.settings.pebble.density * g.volume(c) *
+                             solid_enthalpy(p.settings.pebble, f.solid_temperature[c], t_ref);
   }
   return h;
 }
@@ -262,7 +272,11 @@ double EnergySolver::solve(const Problem& p, Fields& f, const std::vector<double
     if (change < limits.energy_tolerance) {
       theta += delta;
       store(theta);
-      return change;
+      // A solid store linearised away from these T_s (solid_store.hpp): refresh, go on.
+      if (!(dt > 0.0 && old.solid_store && old.solid_store->refresh(f))) return change;
+      anderson_.reset();
+      if (iterations >= limits.max_iterations) return change;
+      continue;
     }
     theta = anderson_.next(theta, theta + delta);
     store(theta);

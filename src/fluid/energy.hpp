@@ -53,9 +53,10 @@ double solid_enthalpy(const PebbleMaterial& m, double T, double T_ref);
 /// T_in) V (coolant properties at f's T_f), solid (1 - eps) rho_s h_s(T_s) V where the cell has a
 /// solid phase (fields.hpp has_solid: the true `solid_fraction`, or 1 - eps where it is empty),
 /// for `porosity` and `solid_fraction` (f's or an earlier level's); 0 outside the unknowns. The
-/// books of the transient energy equations (docs/flow.md, "Transient").
+/// books of the transient energy equations (docs/flow.md, "Transient"). With `store`, the solid's
+/// is instead the store's a + b (T_s - T_in) (solid_store.hpp).
 StoredHeat stored_heat(const Problem& p, const Fields& f, const std::vector<double>& porosity,
-                       const std::vector<double>& solid_fraction);
+                       const std::vector<double>& solid_fraction, SolidStore* store = nullptr);
 
 /// The energy equations linearised at the current temperatures, A theta = b (exposed for tests).
 struct EnergySystem {

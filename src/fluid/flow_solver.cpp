@@ -116,6 +116,7 @@ struct FlowSolver::Impl {
   PowerShape power;
   TimeLevel old;                              ///< previous time level (transient steps)
   std::vector<double> next_old_solid_energy;  ///< set_old_solid_energy's, for the next step
+  SolidStore* next_solid_store = nullptr;     ///< set_solid_store's, for the next step
   std::vector<double> next_old_porosity, next_old_solid_fraction;  ///< set_old_porosity's
   double last_dt = 0.0;  ///< of the last solve (0: steady)
 
@@ -288,9 +289,15 @@ void FlowSolver::set_old_solid_energy(std::vector<double> energy) {
   impl_->next_old_solid_energy = std::move(energy);
 }
 
+void FlowSolver::set_solid_store(SolidStore* store) {
+  impl_->next_solid_store = store;
+}
+
 StoredHeat FlowSolver::stored_heat() const {
+  // After a step with a solid store, the solid heat is the store's (its fields are these).
+  SolidStore* store = impl_->last_dt > 0.0 ? impl_->old.solid_store : nullptr;
   return fluid::stored_heat(Problem{grid_, settings_, impl_->network}, fields_, fields_.porosity,
-                            fields_.solid_fraction);
+                            fields_.solid_fraction, store);
 }
 
 SolveReport FlowSolver::step(double dt) {
@@ -311,7 +318,9 @@ SolveReport FlowSolver::step(double dt) {
     old.density[c] = settings_.coolant.at(fields_.fluid_temperature[c]).density;
   const Problem p{grid_, settings_, impl_->network};
   // The old level's books (its porosity and solid presence, the old T_s).
+  old.solid_store = nullptr;
   StoredHeat h = fluid::stored_heat(p, fields_, old.porosity, old.solid_fraction);
+  old.solid_store = std::exchange(impl_->next_solid_store, nullptr);
   old.fluid_energy = std::move(h.fluid);
   old.solid_energy = impl_->next_old_solid_energy.empty()
                          ? std::move(h.solid)

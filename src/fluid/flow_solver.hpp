@@ -73,6 +73,10 @@ class FlowSolver {
   /// only, in place of (1 - eps_old) rho_s h_s(T_s,old) V: in a coupled run the pebbles' heat
   /// mapped to the cells at their new positions (coupler.hpp), so moving pebbles carry it.
   void set_old_solid_energy(std::vector<double> energy);
+  /// The new level's solid heat for the next step() (and this solver's books of it, until the
+  /// step after) from `store` (solid_store.hpp; not owned, must outlive them), in place of
+  /// (1 - eps) rho_s h_s(T_s) V: in a coupled run with pebble profiles, their heat content.
+  void set_solid_store(SolidStore* store);
   /// The previous level's porosity and true solid fraction for the next step() only, in place of
   /// the last solve's: in a coupled run, the pebbles inserted since then counted in at the old
   /// level too, so that their appearance is not a displacement of coolant (docs/coupling.md,

@@ -176,7 +176,7 @@ void transient_balance(const Problem& p, const Fields& f, const std::vector<doub
                               (f.fluid_temperature[cell] - t_in);
     }
   }
-  const StoredHeat now = stored_heat(p, f, f.porosity, f.solid_fraction);
+  const StoredHeat now = stored_heat(p, f, f.porosity, f.solid_fraction, step.old->solid_store);
   double change = 0.0;
   for (int c = 0; c < p.grid.cell_count(); ++c) {
     change += now.fluid[c] + now.solid[c];

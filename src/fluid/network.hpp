@@ -8,6 +8,7 @@
 #include "fluid/fields.hpp"
 #include "fluid/grid.hpp"
 #include "fluid/settings.hpp"
+#include "fluid/solid_store.hpp"
 
 namespace pebsim::fluid {
 
@@ -67,6 +68,9 @@ struct TimeLevel {
   /// Cells: the heat stored at this level relative to T_in [J] (energy.hpp's stored_heat; the
   /// solid's may instead be the pebbles' heat mapped to their new positions, coupler.hpp).
   std::vector<double> fluid_energy, solid_energy;
+  /// The new level's solid heat from outside (solid_store.hpp; the coupler's pebble profiles),
+  /// in place of (1 - eps) rho_s h_s(T_s) V; null: that lumped heat.
+  SolidStore* solid_store = nullptr;
 };
 
 /// Heat stored per cell relative to the inlet temperature [J] (energy.hpp's stored_heat).

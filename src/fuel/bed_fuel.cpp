@@ -108,4 +108,23 @@ double BedFuel::heat_content(std::span<const std::int64_t> id) const {
   return e;
 }
 
+double BedFuel::heat_content(std::int64_t id, double reference) const {
+  return models_[slot_.at(id).kind].heat_content(profile(id), reference);
+}
+
+double BedFuel::trial_step_heat(std::int64_t id, double surface, double power, double dt,
+                                double reference) const {
+  const PebbleConduction& m = models_[slot_.at(id).kind];
+  const std::span<const double> now = profile(id);
+  std::vector<double> T(now.begin(), now.end());
+  m.step(T, dt, surface, power);
+  return m.heat_content(T, reference);
+}
+
+bool BedFuel::linear() const {
+  for (const PebbleConduction& m : models_)
+    if (!m.linear()) return false;
+  return true;
+}
+
 }  // namespace pebsim::fuel

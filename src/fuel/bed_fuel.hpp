@@ -62,6 +62,15 @@ class BedFuel {
   const TrisoParticle& particle() const { return particle_; }
   /// Sum of the heat contents of the pebbles `id` [J].
   double heat_content(std::span<const std::int64_t> id) const;
+  /// Heat content of pebble `id` relative to a uniform `reference` temperature [K] [J].
+  double heat_content(std::int64_t id, double reference) const;
+  /// The same after one implicit step of dt from its profile now with the surface held at
+  /// `surface` and power `power`; the profile itself is unchanged (thread-safe).
+  double trial_step_heat(std::int64_t id, double surface, double power, double dt,
+                         double reference) const;
+  /// Every kind has constant properties: a step's heat content is affine in the surface
+  /// temperature.
+  bool linear() const;
 
  private:
   struct Slot {

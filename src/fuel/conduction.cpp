@@ -150,9 +150,9 @@ void PebbleConduction::step(std::span<double> T, double dt, double surface, doub
   solve(T, dt, old, surface, power);
 }
 
-double PebbleConduction::heat_content(std::span<const double> T) const {
+double PebbleConduction::heat_content(std::span<const double> T, double reference) const {
   double e = 0.0;
-  for (int i = 0; i < nodes(); ++i) e += storage(i, T[i], 300.0);
+  for (int i = 0; i < nodes(); ++i) e += storage(i, T[i], reference);
   return e;
 }
 

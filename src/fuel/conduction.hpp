@@ -36,8 +36,11 @@ class PebbleConduction {
   /// One implicit step of dt from T (overwritten) with the surface held at surface_temperature.
   void step(std::span<double> T, double dt, double surface_temperature, double power) const;
 
-  /// Heat content sum m h(T) [J] (h from 300 K, materials.hpp).
-  double heat_content(std::span<const double> T) const;
+  /// Heat content sum m h(T) [J] relative to a uniform `reference` temperature [K] (h from
+  /// 300 K by default, materials.hpp).
+  double heat_content(std::span<const double> T, double reference = 300.0) const;
+  /// Constant k and c_p in every zone: a step is linear in the surface temperature.
+  bool linear() const { return linear_; }
   /// Heat leaving the surface [W]: in a steady state the power; after step(), the power minus
   /// the rate of change of the heat content (old: the temperatures before the step).
   double surface_heat_flow(std::span<const double> T, std::span<const double> old, double dt,

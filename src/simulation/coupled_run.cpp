@@ -101,6 +101,8 @@ class CoupledRun {
     if (k.fuel.enabled)
       fuel_ = std::make_unique<FuelTemperatures>(k.fuel.settings, schedule_.transient(),
                                                  k.fuel.pebble_power, k.fluid.power.total_power);
+    // Transient: the profiles are the solid's heat store; the coupler starts and steps them.
+    if (fuel_ && schedule_.transient()) coupler_.set_pebble_store(fuel_.get());
     if (fuel_ && !k.fuel.pebble_power.empty()) {  // the coolant gets the pebbles' own powers
       const std::vector<double> by_id = fuel_->listed_power_by_id(k.dem.pebble_count);
       coupler_.set_pebble_power(by_id);
@@ -309,8 +311,6 @@ class CoupledRun {
     if (sys_.friction_tabled())  // the contacts' friction at the pebbles' surface temperatures
       sys_.set_temperatures(
           coupling::pebble_temperatures(coupler_.map(), coupler_.solver().fields()));
-    if (fuel_ && fuel_->transient())
-      fuel_->update(sys_.particles(), coupler_.map(), coupler_.solver().fields(), solve, elapsed);
     // A forces-only exchange (a transient run's insertion) does not advance the fields: the next
     // advance covers the time since the last one (its porosity change over its whole interval).
     if (solve != ExchangeSchedule::Solve::forces_only) st_.last_exchange_time = sys_.time();

@@ -63,6 +63,15 @@ std::vector<double> FuelTemperatures::listed_power_by_id(std::int64_t count) con
 void FuelTemperatures::update(const dem::ParticleSet& p, const coupling::CellMap& m,
                               const fluid::Fields& f, coupling::FieldUpdate how, double dt) {
   const std::vector<double> surface = coupling::pebble_temperatures(m, f);
+  const std::vector<double> power = powers(p, m, f);
+  if (how == coupling::FieldUpdate::advance && dt > 0.0)
+    bed_.step(p.id, surface, power, dt);
+  else
+    bed_.solve_steady(p.id, surface, power, how != coupling::FieldUpdate::steady);
+}
+
+std::vector<double> FuelTemperatures::powers(const dem::ParticleSet& p, const coupling::CellMap& m,
+                                             const fluid::Fields& f) {
   std::vector<double> weight(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     // One list of kinds: the fuel's kind of a pebble is its DEM kind (the same draw).
@@ -75,10 +84,7 @@ void FuelTemperatures::update(const dem::ParticleSet& p, const coupling::CellMap
   if (!listed_.empty())  // [fuel] pebble_power: the file's power replaces the cell share
     for (std::size_t i = 0; i < p.size(); ++i)
       if (const auto it = listed_.find(p.id[i]); it != listed_.end()) power[i] = it->second;
-  if (how == coupling::FieldUpdate::advance && dt > 0.0)
-    bed_.step(p.id, surface, power, dt);
-  else
-    bed_.solve_steady(p.id, surface, power, how != coupling::FieldUpdate::steady);
+  return power;
 }
 
 io::PebbleFuelColumns FuelTemperatures::columns(const dem::ParticleSet& p) const {

@@ -28,7 +28,9 @@ namespace pebsim::simulation {
 std::vector<double> pebble_powers(const coupling::CellMap& m, const fluid::Fields& f,
                                   const std::vector<double>& weight = {});
 
-class FuelTemperatures {
+/// In a transient run it is also the solid's heat store of the coupler (coupling::PebbleStore,
+/// docs/fuel.md "The profiles as the store"): the coupler starts and steps the profiles.
+class FuelTemperatures : public coupling::PebbleStore {
  public:
   /// `powers`: the pebbles' powers by id ([fuel] pebble_power; may be empty), scaled to
   /// `total_power` [W] when `powers.normalise`; they replace the cell share of the pebbles listed.
@@ -46,6 +48,24 @@ class FuelTemperatures {
   /// The file's powers (scaled) by id 0 .. count - 1, 0 W for ids not listed; empty without a
   /// file. The coupler maps them onto the coolant's cells (Coupler::set_pebble_power).
   std::vector<double> listed_power_by_id(std::int64_t count) const;
+
+  // coupling::PebbleStore (the powers as update() gives them; the kinds checked against the DEM's)
+  std::vector<double> powers(const dem::ParticleSet& p, const coupling::CellMap& m,
+                             const fluid::Fields& f) override;
+  void start(std::span<const std::int64_t> id, std::span<const double> surface,
+             std::span<const double> power, bool all) override {
+    bed_.solve_steady(id, surface, power, !all);
+  }
+  double heat(std::int64_t id, double t_ref) const override { return bed_.heat_content(id, t_ref); }
+  double trial_heat(std::int64_t id, double surface, double power, double dt,
+                    double t_ref) const override {
+    return bed_.trial_step_heat(id, surface, power, dt, t_ref);
+  }
+  bool affine() const override { return bed_.linear(); }
+  void step(std::span<const std::int64_t> id, std::span<const double> surface,
+            std::span<const double> power, double dt) override {
+    bed_.step(id, surface, power, dt);
+  }
 
   /// The per-pebble columns, in particle order (after update with the same pebbles).
   io::PebbleFuelColumns columns(const dem::ParticleSet& p) const;
