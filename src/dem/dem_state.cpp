@@ -172,7 +172,7 @@ void DemSystem::read_state(std::istream& is) {
   if (!settings_.kind_fractions.empty())  // kinds are drawn from the ids, not checkpointed
     for (std::size_t i = 0; i < n; ++i)
       P.kind[i] = static_cast<std::uint8_t>(
-          draw_kind(P.id[i], settings_.kind_seed, settings_.kind_fractions));
+          draw_kind(P.id[i], settings_.kind_seed, settings_.kind_fractions, settings_.kind_counts));
   WallState walls = read_walls(is, n, max_wall_contacts, cavity_);
   // The list: checked against the pebble count before anything is replaced.
   NeighborList list = list_;

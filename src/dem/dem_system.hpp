@@ -72,9 +72,10 @@ struct DemSettings {
   /// matrices); each pair at most once (a, b or b, a). A pair whose values are all the single
   /// law's keeps it (and the vector kernel).
   std::vector<KindPairValue> restitution_pairs, friction_pairs;
-  /// The kinds' number fractions and the seed of the draw (draw_kind): a restored pebble's kind
-  /// is drawn again from its id (the checkpoint holds no kinds).
+  /// The kinds' number fractions (or counts) and the seed of the draw (draw_kind): a restored
+  /// pebble's kind is drawn again from its id (the checkpoint holds no kinds).
   std::vector<double> kind_fractions;
+  std::vector<std::int64_t> kind_counts;  ///< exact counts per kind; empty: drawn by fraction
   std::uint64_t kind_seed = 1;
 };
 

@@ -65,7 +65,7 @@ struct Drawn {
 };
 Drawn draw_pebble(std::int64_t id, const PebbleSpec& spec, std::mt19937_64& rng) {
   if (spec.kinds.empty()) return {0, draw_radius(spec.radius, spec, rng), spec.density};
-  const int k = draw_kind(id, spec.kind_seed, spec.fractions);
+  const int k = draw_kind(id, spec.kind_seed, spec.fractions, spec.counts);
   return {static_cast<std::uint8_t>(k), draw_radius(spec.kinds[k].radius, spec, rng),
           spec.kinds[k].density};
 }

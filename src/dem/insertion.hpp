@@ -16,14 +16,17 @@ struct PebbleKindSpec {
 };
 
 /// Size and density of the pebbles to insert; radius uniform in radius * [1 - spread, 1 + spread].
-/// With `kinds`: pebble `id` is of kind draw_kind(id, kind_seed, fractions), with that kind's
-/// radius (times the same spread) and density, and ParticleSet::kind set.
+/// With `kinds`: pebble `id` is of kind draw_kind(id, kind_seed, fractions, counts), with that
+/// kind's radius (times the same spread) and density, and ParticleSet::kind set.
 struct PebbleSpec {
   double radius = 0.03;
   double radius_spread = 0.0;
   double density = 1857.0;
   std::vector<PebbleKindSpec> kinds = {};  ///< empty: one kind (radius, density above)
   std::vector<double> fractions = {};      ///< number fraction per kind (sum 1)
+  /// Exact number of pebbles per kind (summing to the pebble count; fractions = counts / sum);
+  /// empty: the kinds are drawn by fraction.
+  std::vector<std::int64_t> counts = {};
   std::uint64_t kind_seed = 1;
   /// The largest radius any pebble can get.
   double max_radius() const;

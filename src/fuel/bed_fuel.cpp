@@ -7,12 +7,17 @@
 
 namespace pebsim::fuel {
 
-int kind_of(std::int64_t id, std::uint64_t seed, std::span<const double> fractions) {
-  return draw_kind(id, seed, fractions);  // core/kind_draw.hpp, shared with the DEM's kinds
+int kind_of(std::int64_t id, std::uint64_t seed, std::span<const double> fractions,
+            std::span<const std::int64_t> counts) {
+  return draw_kind(id, seed, fractions, counts);  // core/kind_draw.hpp, shared with the DEM's
 }
 
 BedFuel::BedFuel(const FuelSettings& s)
-    : fractions_(s.fractions), shares_(s.power_shares), seed_(s.seed), particle_(s.particle) {
+    : fractions_(s.fractions),
+      shares_(s.power_shares),
+      counts_(s.counts),
+      seed_(s.seed),
+      particle_(s.particle) {
   assert(!s.kinds.empty() && s.kinds.size() == s.fractions.size());
   assert(shares_.empty() || shares_.size() == s.kinds.size());
   for (const PebbleStructure& k : s.kinds) models_.emplace_back(k, s.nodes);

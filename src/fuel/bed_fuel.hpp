@@ -19,11 +19,15 @@ struct FuelSettings {
   /// (same size, summing to 1).
   std::vector<PebbleStructure> kinds = {PebbleStructure{}};
   std::vector<double> fractions = {1.0};
+  /// Exact pebbles per kind (the DEM's [pebbles.kindN] count; fractions = counts / sum); empty:
+  /// the kinds are drawn by fraction.
+  std::vector<std::int64_t> counts;
   std::uint64_t seed = 1;  ///< of the kind mix
   /// Per kind, the relative power density of its pebbles against share-1 fuel pebbles in the
   /// same cell (0 for a kind without fuel); empty: 1 for every fuel kind.
   std::vector<double> power_shares;
-  /// The kinds are the DEM's [pebbles.kindN] (same draw: the DEM's fractions and kind_seed), so
+  /// The kinds are the DEM's [pebbles.kindN] (same draw: the DEM's fractions or counts and
+  /// kind_seed), so
   /// pebble i's kind is also ParticleSet::kind[i] (checked by the coupled run).
   bool dem_kinds = false;
   TrisoParticle particle;  ///< for the kernel temperature
@@ -34,8 +38,10 @@ struct PebbleTemperatures {
   double surface = 0.0, centre = 0.0, max_fuel = 0.0, max_kernel = 0.0, power = 0.0;
 };
 
-/// The kind of pebble `id`: u = splitmix64(seed, id) / 2^64 against the cumulative fractions.
-int kind_of(std::int64_t id, std::uint64_t seed, std::span<const double> fractions);
+/// The kind of pebble `id`: u = splitmix64(seed, id) / 2^64 against the cumulative fractions,
+/// or with counts its place in a seeded permutation of the ids (core/kind_draw.hpp).
+int kind_of(std::int64_t id, std::uint64_t seed, std::span<const double> fractions,
+            std::span<const std::int64_t> counts = {});
 
 class BedFuel {
  public:
@@ -50,7 +56,7 @@ class BedFuel {
   void step(std::span<const std::int64_t> id, std::span<const double> surface,
             std::span<const double> power, double dt);
 
-  int kind(std::int64_t id) const { return kind_of(id, seed_, fractions_); }
+  int kind(std::int64_t id) const { return kind_of(id, seed_, fractions_, counts_); }
   bool is_fuel(std::int64_t id) const { return models_[kind(id)].structure().has_fuel(); }
   /// The weight of pebble `id` in its cells' power share: its kind's power share (0: no fuel).
   double power_weight(std::int64_t id) const;
@@ -75,6 +81,7 @@ class BedFuel {
 
   std::vector<PebbleConduction> models_;
   std::vector<double> fractions_, shares_;
+  std::vector<std::int64_t> counts_;
   std::uint64_t seed_;
   TrisoParticle particle_;
   std::unordered_map<std::int64_t, Slot> slot_;

@@ -37,7 +37,7 @@ void check_every_fuel_pebble_listed(const Table& root, const CoupledCase& k) {
   std::int64_t missing = 0, first = -1;
   for (std::int64_t id = 0; id < k.dem.pebble_count; ++id)
     if (!listed[static_cast<std::size_t>(id)] &&
-        fs.kinds[fuel::kind_of(id, fs.seed, fs.fractions)].has_fuel())
+        fs.kinds[fuel::kind_of(id, fs.seed, fs.fractions, fs.counts)].has_fuel())
       missing += 1, first = first < 0 ? id : first;
   if (missing > 0)
     root.table("fuel").fail_key(

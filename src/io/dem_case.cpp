@@ -177,10 +177,57 @@ void read_kind_contacts(const Table& pebbles, DemCase& c) {
         read_kind_contact(pebbles.table(fmt::format("kind{}", k + 1)), c.dem));
 }
 
+/// Kind `t`'s share of the mix: its number fraction, or its exact count (one of the two, the
+/// same for every kind: `by_count` is kind1's choice). Returns the fraction (count / `total` for
+/// a count, pushed to c.pebble.counts).
+double read_kind_share(const Table& t, int k, bool by_count, std::int64_t total, DemCase& c) {
+  if (t.has("fraction") && t.has("count"))
+    t.fail_key("count", "give the kind's fraction or its count, not both");
+  if (!by_count) {
+    if (t.has("count"))
+      t.fail_key("count", fmt::format("[pebbles.kind1] gives a fraction: mix every kind by "
+                                      "fraction or every kind by count (kind{} too)",
+                                      k));
+    if (!t.has("fraction"))
+      t.fail_key("fraction",
+                 "is required: the kind's number fraction in (0, 1] (or give every "
+                 "kind a count instead)");
+    return t.required_number("fraction", Range{0.0, 1.0, false, true});
+  }
+  if (t.has("fraction"))
+    t.fail_key("fraction", fmt::format("[pebbles.kind1] gives a count: mix every kind by count "
+                                       "or every kind by fraction (kind{} too)",
+                                       k));
+  // At least 1: a kind with no pebbles is left out.
+  const std::int64_t n = t.required_integer("count", Range::at_least(1));
+  c.pebble.counts.push_back(n);
+  return static_cast<double>(n) / static_cast<double>(std::max<std::int64_t>(total, 1));
+}
+
+/// The mix's totals: fractions summing to 1, or counts summing to [pebbles] count.
+void check_kind_mix(const Table& pebbles, double fraction_sum, const DemCase& c) {
+  if (c.pebble.counts.empty()) {
+    if (std::abs(fraction_sum - 1.0) > 1e-9)
+      pebbles.fail_key("kind1", fmt::format("the kinds' fractions sum to {}, not 1; give number "
+                                            "fractions that add up to 1",
+                                            fraction_sum));
+    return;
+  }
+  std::int64_t sum = 0;
+  for (std::int64_t n : c.pebble.counts) sum += n;
+  if (sum != c.pebble_count)
+    pebbles.fail_key("count", fmt::format("the kinds' counts ([pebbles.kindN] count) sum to {}, "
+                                          "not [pebbles] count = {}; give counts that add up to "
+                                          "the pebble count",
+                                          sum, c.pebble_count));
+}
+
 /// [pebbles.kind1], [pebbles.kind2], ...: kinds with their own DEM radius, density and contact
-/// material (docs/dem.md, "Pebble kinds"), mixed by number fraction with [pebbles] kind_seed.
+/// material (docs/dem.md, "Pebble kinds"), mixed by number fraction or by exact count with
+/// [pebbles] kind_seed.
 void read_kinds(const Table& pebbles, bool from_file, DemCase& c) {
   double sum = 0.0;
+  const bool by_count = pebbles.table("kind1").has("count");
   for (int k = 1; pebbles.has(fmt::format("kind{}", k)); ++k) {
     const std::string key = fmt::format("kind{}", k);
     const Table t = pebbles.table(key);
@@ -191,7 +238,7 @@ void read_kinds(const Table& pebbles, bool from_file, DemCase& c) {
                  "must be a word without spaces, commas or quotes (it names a column value)");
     for (const std::string& n : c.kind_names)
       if (n == name) t.fail_key("name", fmt::format("'{}' names two kinds; name each once", name));
-    const double fraction = t.required_number("fraction", Range{0.0, 1.0, false, true});
+    const double fraction = read_kind_share(t, k, by_count, c.pebble_count, c);
     c.kind_names.push_back(name);
     c.pebble.kinds.push_back({t.number("radius", c.pebble.radius, bounds::pebble_radius),
                               t.number("density", c.pebble.density, bounds::density)});
@@ -200,17 +247,15 @@ void read_kinds(const Table& pebbles, bool from_file, DemCase& c) {
     sum += fraction;
   }
   if (c.kind_names.empty()) return;
-  if (std::abs(sum - 1.0) > 1e-9)
-    pebbles.fail_key("kind1", fmt::format("the kinds' fractions sum to {}, not 1; give number "
-                                          "fractions that add up to 1",
-                                          sum));
   if (from_file)
     pebbles.fail_key("kind1",
                      "kinds are drawn at random or lattice insertion; a file insertion takes its "
                      "pebbles as they are (leave the kinds out)");
+  check_kind_mix(pebbles, sum, c);
   c.pebble.kind_seed =
       static_cast<std::uint64_t>(pebbles.integer("kind_seed", 1, Range::non_negative()));
   c.dem.kind_fractions = c.pebble.fractions;
+  c.dem.kind_counts = c.pebble.counts;
   c.dem.kind_seed = c.pebble.kind_seed;
 }
 
@@ -456,11 +501,13 @@ std::string kinds_toml(const DemCase& c) {
     const auto& m = c.dem.kind_materials[k];
     const auto& e = c.dem.kind_contacts[k];
     o += fmt::format(
-        "\n[pebbles.kind{}]\nname = \"{}\"\nfraction = {}\nradius = {}\ndensity = {}\n"
+        "\n[pebbles.kind{}]\nname = \"{}\"\n{}radius = {}\ndensity = {}\n"
         "youngs_modulus = {}\npoisson_ratio = {}\nrestitution = {}\nwall_restitution = {}\n",
-        k + 1, c.kind_names[k], c.pebble.fractions[k], c.pebble.kinds[k].radius,
-        c.pebble.kinds[k].density, m.youngs_modulus, m.poisson_ratio, e.restitution,
-        e.wall_restitution);
+        k + 1, c.kind_names[k],
+        c.pebble.counts.empty() ? fmt::format("fraction = {}\n", c.pebble.fractions[k])
+                                : fmt::format("count = {}\n", c.pebble.counts[k]),
+        c.pebble.kinds[k].radius, c.pebble.kinds[k].density, m.youngs_modulus, m.poisson_ratio,
+        e.restitution, e.wall_restitution);
     if (c.dem.pebble_contact.friction_table.empty())
       o += fmt::format("friction = {}\n", e.friction);
     if (c.dem.wall_contact.friction_table.empty())

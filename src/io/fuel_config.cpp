@@ -171,15 +171,17 @@ void fuel_kinds_of_fuel_table(const Table& f, const FuelRule& r, fuel::FuelSetti
 
 /// With [pebbles.kind1] ...: one list of kinds. Each kind's zones (fuel_radius, core_radius,
 /// defaulting to [fuel]'s scaled to the kind's radius) and power_share; the materials of [fuel]
-/// with the kind's density where [fuel] gives none; the DEM's fractions and kind_seed.
+/// with the kind's density where [fuel] gives none; the DEM's fractions (or counts) and
+/// kind_seed.
 void fuel_kinds_of_dem_kinds(const Table& root, const DemCase& c, const FuelRule& r,
                              fuel::FuelSettings& s) {
   const Table f = root.table("fuel");
   for (const char* key : {"graphite_pebble_fraction", "mix_seed"})
     if (f.has(key))
       f.fail_key(key, fmt::format("mixes the kinds of [fuel]; this case has [pebbles.kind1] ..., "
-                                  "one list of kinds mixed by their fractions and [pebbles] "
-                                  "kind_seed: remove {} (a graphite kind is a [pebbles.kindN] "
+                                  "one list of kinds mixed by their fractions or counts and "
+                                  "[pebbles] kind_seed: remove {} (a graphite kind is a "
+                                  "[pebbles.kindN] "
                                   "with fuel_radius = 0)",
                                   key));
   s.kinds.clear();
@@ -206,6 +208,7 @@ void fuel_kinds_of_dem_kinds(const Table& root, const DemCase& c, const FuelRule
     s.power_shares.push_back(fr > 0.0 ? t.number("power_share", 1.0, Range::positive()) : 0.0);
   }
   s.fractions = c.pebble.fractions;
+  s.counts = c.pebble.counts;
   s.seed = c.pebble.kind_seed;
   s.dem_kinds = true;
 }

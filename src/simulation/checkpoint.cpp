@@ -314,7 +314,8 @@ void Checkpoint::verify(const fs::path& dir, const nlohmann::json& j,
 bool Checkpoint::fits_the_case(std::int64_t id, double radius, double density) const {
   double r = pebble_.radius, rho = pebble_.density;
   if (!pebble_.kinds.empty()) {  // the pebble's kind, drawn from its id (docs/dem.md)
-    const auto& kind = pebble_.kinds[draw_kind(id, pebble_.kind_seed, pebble_.fractions)];
+    const auto& kind =
+        pebble_.kinds[draw_kind(id, pebble_.kind_seed, pebble_.fractions, pebble_.counts)];
     r = kind.radius, rho = kind.density;
   }
   const double r_lo = r * (1.0 - pebble_.radius_spread) * (1.0 - 1e-12);

@@ -27,8 +27,8 @@ void add_contact(nlohmann::json& f, const std::string& table, const dem::Contact
 }
 
 /// [pebbles.kindN] (only with kinds: fingerprints of cases without them unchanged): the seed of
-/// the draw, the pair rule and the given pair values, each kind's fraction, radius, density,
-/// material and coefficients.
+/// the draw, the pair rule and the given pair values, each kind's fraction (or count), radius,
+/// density, material and coefficients.
 void add_dem_kinds(nlohmann::json& f, const io::DemCase& c) {
   if (c.kind_names.empty()) return;
   f["pebbles.kind_seed"] = c.pebble.kind_seed;
@@ -46,7 +46,10 @@ void add_dem_kinds(nlohmann::json& f, const io::DemCase& c) {
   for (std::size_t k = 0; k < c.kind_names.size(); ++k) {
     const std::string key = fmt::format("pebbles.kind{}.", k + 1);
     f[key + "name"] = c.kind_names[k];
-    f[key + "fraction"] = c.pebble.fractions[k];
+    if (c.pebble.counts.empty())  // fraction mixes: fingerprints as before counts existed
+      f[key + "fraction"] = c.pebble.fractions[k];
+    else
+      f[key + "count"] = c.pebble.counts[k];
     f[key + "radius"] = c.pebble.kinds[k].radius;
     f[key + "density"] = c.pebble.kinds[k].density;
     f[key + "youngs_modulus"] = c.dem.kind_materials[k].youngs_modulus;

@@ -7,6 +7,8 @@
 #include <string>
 
 #include "core/error.hpp"
+#include "core/kind_draw.hpp"
+#include "fuel/bed_fuel.hpp"
 #include "io/coupled_case.hpp"
 
 using namespace pebsim;
@@ -199,4 +201,26 @@ TEST(CoupledKindsCase, TheAnnularCaseIsItsEarlierGraphiteFractionMix) {
   EXPECT_EQ(k.dem.insertion.region.z_max, e.dem.insertion.region.z_max);
   EXPECT_FALSE(k.coupling.settings.cell_sauter_diameter);
   EXPECT_EQ(k.fluid.pebble.diameter, e.fluid.pebble.diameter);
+}
+
+// Kinds mixed by count: the fuel's kinds take the DEM's counts (and seed), so the fuel's kind of
+// every pebble id is the DEM's, with exactly the counted fuel and graphite pebbles.
+TEST(CoupledKindsCase, TheFuelKindsTakeTheDemCounts) {
+  const io::CoupledCase k =
+      read(text_with("[pebbles.kind1]\nname = \"fuel\"\ncount = 400\n"
+                     "[pebbles.kind2]\nname = \"graphite\"\ncount = 80\nfuel_radius = 0.0\n",
+                     "kind_seed = 4\n"));
+  const auto& s = k.fuel.settings;
+  EXPECT_EQ(s.counts, (std::vector<std::int64_t>{400, 80}));
+  EXPECT_EQ(s.counts, k.dem.dem.kind_counts);
+  EXPECT_EQ(s.seed, 4u);
+  std::int64_t graphite = 0;
+  for (std::int64_t id = 0; id < 480; ++id) {
+    const int q = fuel::kind_of(id, s.seed, s.fractions, s.counts);
+    ASSERT_EQ(q,
+              draw_kind(id, k.dem.dem.kind_seed, k.dem.dem.kind_fractions, k.dem.dem.kind_counts));
+    graphite += q == 1;
+    EXPECT_EQ(s.kinds[q].has_fuel(), q == 0);
+  }
+  EXPECT_EQ(graphite, 80);
 }

@@ -151,3 +151,46 @@ TEST(DemKindsCase, TheBedFitChecksTakeTheKindsRadii) {
       read("[pebbles.kind1]\nfraction = 0.5\nradius = 0.01\n[pebbles.kind2]\nfraction = 0.5\n");
   EXPECT_NE(io::resolved_toml(small).find("skin = 0.002\n"), std::string::npos);
 }
+
+// Kinds mixed by exact count: counts summing to [pebbles] count (20 here), fractions count / 20
+// for the mean volume and d_32, the DEM's and the resolved TOML's counts.
+TEST(DemKindsCase, KindsMixedByCount) {
+  const io::DemCase c = read(
+      "[pebbles.kind1]\nname = \"fuel\"\ncount = 15\n"
+      "[pebbles.kind2]\nname = \"graphite\"\ncount = 5\nradius = 0.025\n");
+  EXPECT_EQ(c.pebble.counts, (std::vector<std::int64_t>{15, 5}));
+  EXPECT_EQ(c.dem.kind_counts, c.pebble.counts);
+  EXPECT_EQ(c.pebble.fractions, (std::vector<double>{0.75, 0.25}));
+  EXPECT_TRUE(read(two_kinds).pebble.counts.empty());  // fractions: no counts
+  const std::string resolved = io::resolved_toml(c);
+  EXPECT_NE(resolved.find("count = 15\n"), std::string::npos) << resolved;
+  EXPECT_EQ(resolved.find("fraction = "), std::string::npos) << resolved;
+  const io::DemCase r = io::read_dem_case(io::CaseFile::from_string(resolved, "resolved.toml"));
+  EXPECT_EQ(r.pebble.counts, c.pebble.counts);
+}
+
+// Bad counts name the key: a sum other than [pebbles] count, a zero count, a count beside a
+// fraction in one kind or across kinds, a fraction left out.
+TEST(DemKindsCase, BadCountsNameTheKey) {
+  const auto kinds = [](const std::string& one, const std::string& two) {
+    return "[pebbles.kind1]\nname = \"fuel\"\n" + one + "[pebbles.kind2]\nname = \"g\"\n" + two;
+  };
+  const std::string sum = error_of(kinds("count = 15\n", "count = 4\n"));
+  EXPECT_NE(sum.find("[pebbles] count = 20"), std::string::npos) << sum;
+  EXPECT_NE(sum.find("sum to 19"), std::string::npos) << sum;
+  const std::string zero = error_of(kinds("count = 20\n", "count = 0\n"));
+  EXPECT_NE(zero.find("[pebbles.kind2] count = 0"), std::string::npos) << zero;
+  const std::string both = error_of(kinds("count = 15\nfraction = 0.75\n", "count = 5\n"));
+  EXPECT_NE(both.find("[pebbles.kind1] count = 15"), std::string::npos) << both;
+  EXPECT_NE(both.find("not both"), std::string::npos) << both;
+  const std::string mixed = error_of(kinds("count = 15\n", "fraction = 0.25\n"));
+  EXPECT_NE(mixed.find("[pebbles.kind2] fraction = 0.25"), std::string::npos) << mixed;
+  const std::string mixed2 = error_of(kinds("fraction = 0.75\n", "count = 5\n"));
+  EXPECT_NE(mixed2.find("[pebbles.kind2] count = 5"), std::string::npos) << mixed2;
+  const std::string none = error_of(kinds("fraction = 0.75\n", ""));
+  EXPECT_NE(none.find("[pebbles.kind2] fraction"), std::string::npos) << none;
+  EXPECT_NE(none.find("count"), std::string::npos) << none;
+  const std::string real = error_of(kinds("count = 15.0\n", "count = 5\n"));
+  EXPECT_NE(real.find("[pebbles.kind1] count = 15"), std::string::npos) << real;
+  EXPECT_NE(real.find("integer"), std::string::npos) << real;
+}

@@ -596,4 +596,20 @@ TEST(CheckpointFingerprint, EveryKindSettingIsPhysics) {
     const std::string d = simulation::fingerprint_differences(f, g);
     EXPECT_NE(d.find(key + ": checkpoint"), std::string::npos) << key << ": " << d;
   }
+  // Kinds mixed by count (480 pebbles): other counts, or fractions instead, are another case.
+  const auto counts = [](int fuel) {
+    return fmt::format(
+        "\n[pebbles.kind1]\nname = \"fuel\"\ncount = {}\n[pebbles.kind2]\nname = "
+        "\"graphite\"\ncount = {}\nfuel_radius = 0.0\n",
+        fuel, 480 - fuel);
+  };
+  const auto by_count = fingerprint(counts(384));
+  EXPECT_EQ(by_count["pebbles.kind2.count"].get<int>(), 96);
+  EXPECT_FALSE(by_count.contains("pebbles.kind2.fraction"));
+  EXPECT_FALSE(f.contains("pebbles.kind2.count"));  // fraction mixes: no count entries
+  for (const auto& [g, key] : std::vector<std::pair<nlohmann::json, std::string>>{
+           {fingerprint(counts(380)), "pebbles.kind1.count"}, {f, "pebbles.kind2.count"}}) {
+    const std::string d = simulation::fingerprint_differences(by_count, g);
+    EXPECT_NE(d.find(key + ": checkpoint"), std::string::npos) << key << ": " << d;
+  }
 }

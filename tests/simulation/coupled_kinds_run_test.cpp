@@ -200,3 +200,42 @@ TEST(CoupledKindsRun, TheTwoRadiiTwinRestartsBitForBit) {
     EXPECT_TRUE(slurp(dir / f) == slurp(straight / f)) << f;
   EXPECT_TRUE(slurp(dir / "fields.csv") == slurp(straight / "fields.csv"));
 }
+
+// The two-radii twin mixed by count (384 fuel, 96 graphite of the 480): stopped and resumed while
+// still filling it equals the run that never stopped, bit for bit (the kinds are a pure function
+// of the counts, the seed and the id); the whole run has exactly those counts in pebbles.csv and
+// summary.json.
+TEST(CoupledKindsRun, TheTwinByCountHasItsCountsAndRestartsBitForBit) {
+  std::string text = source("cases/mini/fhr-kinds-coupled.toml");
+  for (const auto& [from, to] :
+       {std::pair<std::string, std::string>{"fraction = 0.8", "count = 384"},
+        {"fraction = 0.2", "count = 96"}})
+    text.replace(text.find(from), from.size(), to);
+  const auto stop_at = [&](int step) {
+    std::string t = text;
+    t.insert(t.find("[coupling]\n") + 11, "stop_at_step = " + std::to_string(step) + "\n");
+    return t;
+  };
+  const fs::path first = run("count_stopped", stop_at(12000));
+  const fs::path straight = run("count_straight", stop_at(20000));
+  const fs::path dir = pebsim::testing::scratch_path("pebsim_coupled_kinds_run", "count_resumed");
+  fs::remove_all(dir);
+  simulation::run_coupled_case(io::CaseFile::from_string(stop_at(20000), "resumed.toml"),
+                               pebsim::testing::quiet_run_options(dir), first.string());
+  for (const char* f : {"checkpoint.dem", "checkpoint.coupling"})
+    EXPECT_TRUE(slurp(dir / f) == slurp(straight / f)) << f;
+  EXPECT_TRUE(slurp(dir / "fields.csv") == slurp(straight / "fields.csv"));
+  // (Stopped at step 20,000 the bed is still filling; the whole run has all 480.)
+  const fs::path full = run("count_full", text);
+  std::ifstream csv(full / "pebbles.csv");
+  std::string line;
+  std::getline(csv, line);
+  std::map<std::string, int> per_kind;
+  while (std::getline(csv, line)) ++per_kind[line.substr(line.rfind(',') + 1)];
+  EXPECT_EQ(per_kind, (std::map<std::string, int>{{"fuel", 384}, {"graphite", 96}}));
+  std::ifstream js(full / "summary.json");
+  const nlohmann::json s = nlohmann::json::parse(js);
+  EXPECT_EQ(s["status"], "completed");
+  EXPECT_EQ(s["pebbles_per_kind"]["fuel"].get<int>(), 384);
+  EXPECT_EQ(s["pebbles_per_kind"]["graphite"].get<int>(), 96);
+}
