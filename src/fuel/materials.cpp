@@ -15,6 +15,14 @@ const NamedChoices<ConductivityLaw>& conductivity_laws() {
   return c;
 }
 
+const NamedChoices<GraphiteCorrelation>& graphite_correlations() {
+  static const NamedChoices<GraphiteCorrelation> c{
+      "graphite conductivity law",
+      {{GraphiteCorrelation::gontard_nabielek, "gontard-nabielek"},
+       {GraphiteCorrelation::thermix_htr10, "thermix-htr10"}}};
+  return c;
+}
+
 const NamedChoices<HeatCapacityLaw>& heat_capacity_laws() {
   static const NamedChoices<HeatCapacityLaw> c{
       "heat capacity law",
@@ -57,6 +65,24 @@ Conductivity Conductivity::gontard_nabielek() {
   for (int n = 0; n <= 200; ++n) {
     T.push_back(273.15 + 10.0 * n);
     k.push_back(gontard_nabielek_k(T.back()));
+  }
+  return table(std::move(T), std::move(k));
+}
+
+double thermix_htr10_k(double T, double fast_fluence) {
+  // KFA/THERMIX fuel-element matrix graphite (IAEA-TECDOC-1694 Tab. 2.9; Gao & Shi 2002).
+  const double t = std::clamp(T - 273.15, 450.0, 1300.0);  // [C]; 450 held as printed
+  const double D = std::min(fast_fluence / 1e25, 2.5);     // [1e21 cm^-2]; 2.5 held as printed
+  const double w_per_cm_k =
+      ((-0.3906e-4 * t + 0.06829) / (D + 1.931e-4 * t + 0.105) + 1.228e-4 * t + 0.042) * 1.2768;
+  return 100.0 * w_per_cm_k;
+}
+
+Conductivity Conductivity::thermix_htr10(double fast_fluence) {
+  std::vector<double> T, k;
+  for (int n = 0; n <= 85; ++n) {
+    T.push_back(723.15 + 10.0 * n);
+    k.push_back(thermix_htr10_k(T.back(), fast_fluence));
   }
   return table(std::move(T), std::move(k));
 }

@@ -13,6 +13,11 @@ enum class ConductivityLaw { constant, table };
 /// "constant", "table".
 const NamedChoices<ConductivityLaw>& conductivity_laws();
 
+/// The named graphite k correlations (`[fuel] graphite_conductivity_law`, docs/fuel.md).
+enum class GraphiteCorrelation { gontard_nabielek, thermix_htr10 };
+/// "gontard-nabielek", "thermix-htr10".
+const NamedChoices<GraphiteCorrelation>& graphite_correlations();
+
 /// k(T) of one material: a constant, or piecewise linear through (T, k) points (held constant
 /// beyond the first and last point). The conduction solver uses it through the Kirchhoff
 /// integral K(T) = int_0^T k dT', exact for both laws.
@@ -27,6 +32,10 @@ struct Conductivity {
   /// (1990), gontard_nabielek_k: tabulated every 10 K over 273.15-2273.15 K (within 3e-5 of the
   /// formula between the points; held constant beyond).
   static Conductivity gontard_nabielek();
+  /// Irradiated fuel-element matrix graphite at the fast fluence `fast_fluence` [n/m^2],
+  /// thermix_htr10_k: tabulated every 10 K over 723.15-1573.15 K (450-1300 C, the correlation's
+  /// range; within 3.3e-5 of the formula between the points), held constant beyond.
+  static Conductivity thermix_htr10(double fast_fluence);
   bool is_constant() const { return law == ConductivityLaw::constant; }
   double at(double T) const;
   /// K(T) = int_{T_ref}^T k dT' (T_ref: the first table point, or 0) [W/m].
@@ -41,6 +50,14 @@ struct Conductivity {
 /// (t - 100) exp(-6.0360e-4 t)), t in degrees C (Gontard & Nabielek, KFA Juelich report
 /// HTA-IB-05/90, 1990): 47.4 at 100 C, ~25 at 1000 C.
 double gontard_nabielek_k(double T);
+
+/// k(T, fluence) of the fuel element's matrix graphite [W/(m K)], T in K, fast fluence Gamma in
+/// n/m^2: k = 1.2768 ((0.06829 - 0.3906e-4 t) / (D + 1.931e-4 t + 0.105) + 1.228e-4 t + 0.042)
+/// W/(cm K), t in C held in [450, 1300], D = Gamma / 1e25 (the sources' 1e21 per cm^2) held at
+/// 2.5 above 2.5: the KFA/THERMIX correlation of the HTR-10 benchmark (IAEA-TECDOC-1694, 2013,
+/// Tab. 2.9; Gao & Shi, Nucl. Eng. Des. 218 (2002) 51, sec. 3.3.4): 46.16 W/(m K) at 450 C
+/// unirradiated, 33.56 at 1000 C, 22.38 at 1000 C and 2.5e25 n/m^2.
+double thermix_htr10_k(double T, double fast_fluence);
 
 enum class HeatCapacityLaw { constant, butland_maddison };
 /// "constant", "butland-maddison".

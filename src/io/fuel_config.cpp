@@ -15,14 +15,20 @@ namespace pebsim::io {
 
 namespace {
 
-fuel::Conductivity read_conductivity(const Table& t, const std::string& key, double fallback) {
+/// `key` (a constant), `key`_table or `key`_law (a named correlation; `fast_fluence` [n/m^2] is
+/// [fuel] fast_fluence, for the fluence-dependent one).
+fuel::Conductivity read_conductivity(const Table& t, const std::string& key, double fallback,
+                                     double fast_fluence) {
   const std::string table_key = key + "_table", law_key = key + "_law";
   if (t.has(law_key)) {  // a named correlation (docs/fuel.md, "Materials")
     for (const std::string& other : {key, table_key})
       if (t.has(other))
         t.fail_key(other, fmt::format("give one of {}, {} or {}", key, table_key, law_key));
-    t.choice(law_key, "gontard-nabielek", {"gontard-nabielek"});
-    return fuel::Conductivity::gontard_nabielek();
+    const auto law = t.choice(law_key, fuel::graphite_correlations(),
+                              fuel::GraphiteCorrelation::gontard_nabielek);
+    return law == fuel::GraphiteCorrelation::thermix_htr10
+               ? fuel::Conductivity::thermix_htr10(fast_fluence)
+               : fuel::Conductivity::gontard_nabielek();
   }
   if (t.has(table_key)) {
     if (t.has(key)) t.fail_key(key, fmt::format("give either {} or {}, not both", key, table_key));
@@ -120,7 +126,10 @@ FuelRule read_rule(const Table& f, double R, const fluid::PebbleMaterial& pebble
   if (r.core_radius > 0.0 && !(r.core_radius < r.fuel_radius))
     f.fail_key("core_radius", fmt::format("must be below fuel_radius = {} m", r.fuel_radius));
   fuel::Material& graphite = r.graphite;
-  graphite.conductivity = read_conductivity(f, "graphite_conductivity", pebble.conductivity);
+  // [fuel] fast_fluence [n/m^2]: the fast fluence of graphite_conductivity_law = "thermix-htr10".
+  const double fluence = f.number("fast_fluence", 0.0, Range::closed(0.0, 1e27));
+  graphite.conductivity =
+      read_conductivity(f, "graphite_conductivity", pebble.conductivity, fluence);
   r.graphite_density_given = f.has("graphite_density");
   graphite.density = f.number("graphite_density", pebble.density, Range::closed(1.0, 1e5));
   graphite.heat_capacity.law =
@@ -139,7 +148,7 @@ FuelRule read_rule(const Table& f, double R, const fluid::PebbleMaterial& pebble
                      f.has("fuel_conductivity_law");
   if (rule == fuel::MixingRule::given) {
     fz.conductivity =
-        given ? read_conductivity(f, "fuel_conductivity", 1.0) : graphite.conductivity;
+        given ? read_conductivity(f, "fuel_conductivity", 1.0, fluence) : graphite.conductivity;
   } else {
     if (given)
       f.fail_key(f.has("fuel_conductivity")         ? "fuel_conductivity"
@@ -150,6 +159,14 @@ FuelRule read_rule(const Table& f, double R, const fluid::PebbleMaterial& pebble
     fz.conductivity = fuel::mixed_conductivity(
         rule, graphite.conductivity, particle.effective_conductivity(), particle.packing_fraction);
   }
+  const std::string& fluence_law =
+      fuel::graphite_correlations().name(fuel::GraphiteCorrelation::thermix_htr10);
+  if (f.has("fast_fluence") && f.string("graphite_conductivity_law", "") != fluence_law &&
+      f.string("fuel_conductivity_law", "") != fluence_law)
+    f.fail_key("fast_fluence",
+               fmt::format("only graphite_conductivity_law (or fuel_conductivity_law) = \"{}\" "
+                           "depends on the fluence; give that law or remove fast_fluence",
+                           fluence_law));
   return r;
 }
 

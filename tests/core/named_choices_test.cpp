@@ -48,7 +48,7 @@ TEST(NamedChoices, EveryRegisteredNameIsDocumented) {
       &fuel::conductivity_laws().names(),   &fuel::heat_capacity_laws().names(),
       &fuel::mixing_rules().names(),        &dem::simd_targets().names(),
       &fluid::flow_directions().names(),    &fluid::dispersion_laws().names(),
-      &dem::kind_pair_rules().names()};
+      &dem::kind_pair_rules().names(),      &fuel::graphite_correlations().names()};
   for (const auto* names : all)
     for (const std::string& n : *names) {
       std::string quoted = "\"";

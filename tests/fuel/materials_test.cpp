@@ -24,6 +24,37 @@ TEST(Conductivity, TableKirchhoffIsTheExactIntegralAndInverts) {
     EXPECT_NEAR(k.inverse_kirchhoff(k.kirchhoff(T)), T, 1e-9);
 }
 
+// The KFA/THERMIX matrix graphite k(T, fluence) of the HTR-10 benchmark (IAEA-TECDOC-1694 Tab.
+// 2.9; Gao & Shi 2002 sec. 3.3.4): k = 1.2768 ((0.06829 - 0.3906e-4 t) / (D + 1.931e-4 t +
+// 0.105) + 1.228e-4 t + 0.042) W/(cm K), t in C, D in 1e21 per cm^2 (= 1e25 per m^2). The values
+// below were evaluated from the printed formula in Python (independently of this code; the same
+// four points were evaluated independently again in an open-source HTR-10 model's test,
+// outram-park's TECDOC-1694 module): the unirradiated 46.16 W/(m K) at 450 C, the fall with
+// fluence, the holds below 450 C and above D = 2.5, and the table within 3.3e-5 of the formula.
+TEST(Conductivity, ThermixHtr10FallsWithFastFluence) {
+  const double to_K = 273.15;
+  EXPECT_NEAR(thermix_htr10_k(450.0 + to_K, 0.0), 46.160754783272104, 1e-12);
+  EXPECT_NEAR(thermix_htr10_k(1000.0 + to_K, 0.0), 33.561242664877554, 1e-12);
+  EXPECT_NEAR(thermix_htr10_k(1000.0 + to_K, 2.5e25), 22.37545707387156, 1e-12);
+  EXPECT_NEAR(thermix_htr10_k(800.0 + to_K, 1.0e25), 21.66098227326834, 1e-12);
+  EXPECT_NEAR(thermix_htr10_k(600.0 + to_K, 0.5e25), 22.714642326199264, 1e-12);
+  // Held as printed: t at 450 C below 450 C, D at 2.5 above 2.5; and (our choice) t at 1300 C
+  // above the stated range.
+  EXPECT_EQ(thermix_htr10_k(300.0 + to_K, 0.0), thermix_htr10_k(450.0 + to_K, 0.0));
+  EXPECT_EQ(thermix_htr10_k(900.0 + to_K, 5e25), thermix_htr10_k(900.0 + to_K, 2.5e25));
+  EXPECT_EQ(thermix_htr10_k(1500.0 + to_K, 1e24), thermix_htr10_k(1300.0 + to_K, 1e24));
+  // Irradiation lowers k at every temperature of the range.
+  for (double t = 450.0; t <= 1300.0; t += 50.0)
+    EXPECT_LT(thermix_htr10_k(t + to_K, 1e25), thermix_htr10_k(t + to_K, 1e24)) << t;
+  for (const double fluence : {0.0, 1e24, 1e25, 3e25}) {
+    const Conductivity law = Conductivity::thermix_htr10(fluence);
+    EXPECT_EQ(law.law, ConductivityLaw::table);
+    for (double T = 600.0; T < 1800.0; T += 3.7)
+      EXPECT_NEAR(law.at(T), thermix_htr10_k(T, fluence), 3.3e-5 * thermix_htr10_k(T, fluence))
+          << T << " " << fluence;
+  }
+}
+
 TEST(HeatCapacity, ButlandMaddisonEnthalpyIsTheIntegralOfCp) {
   HeatCapacity c;
   c.law = HeatCapacityLaw::butland_maddison;

@@ -68,6 +68,38 @@ TEST(FuelConfig, GontardNabielekGraphiteByName) {
       std::string::npos);
 }
 
+// The fluence-dependent matrix graphite by name, at [fuel] fast_fluence [n/m^2] (0 by default);
+// the fluence without that law is refused, naming the key.
+TEST(FuelConfig, ThermixHtr10GraphiteAtTheFastFluence) {
+  const auto c =
+      read("[fuel]\ngraphite_conductivity_law = \"thermix-htr10\"\nfast_fluence = 1.5e25\n");
+  const auto& z = c.settings.kinds[0].zones;
+  EXPECT_NEAR(z[0].material.conductivity.at(1173.15), fuel::thermix_htr10_k(1173.15, 1.5e25), 1e-9);
+  EXPECT_NEAR(z[1].material.conductivity.at(1000.0), fuel::thermix_htr10_k(1000.0, 1.5e25),
+              3.3e-5 * fuel::thermix_htr10_k(1000.0, 1.5e25));  // mixing "given": the graphite's
+  const auto fresh = read("[fuel]\ngraphite_conductivity_law = \"thermix-htr10\"\n");
+  EXPECT_NEAR(fresh.settings.kinds[0].zones[0].material.conductivity.at(723.15), 46.160754783272104,
+              1e-9);
+  const auto given = read(
+      "[fuel]\nfuel_conductivity_law = \"thermix-htr10\"\nfast_fluence = 1e25\n"
+      "graphite_conductivity = 30.0\n");
+  const auto& g = given.settings.kinds[0].zones;  // the fuel zone inside the graphite shell
+  ASSERT_EQ(g[0].role, fuel::ZoneRole::fuel);
+  EXPECT_NEAR(g[0].material.conductivity.at(1073.15), fuel::thermix_htr10_k(1073.15, 1e25), 1e-9);
+  EXPECT_EQ(g[1].material.conductivity.at(1073.15), 30.0);
+  const std::string alone = error_of("[fuel]\nfast_fluence = 1e25\n");
+  EXPECT_NE(alone.find("[fuel] fast_fluence = 1e+25"), std::string::npos) << alone;
+  EXPECT_NE(alone.find("thermix-htr10"), std::string::npos) << alone;
+  const std::string other =
+      error_of("[fuel]\ngraphite_conductivity_law = \"gontard-nabielek\"\nfast_fluence = 1e25\n");
+  EXPECT_NE(other.find("fast_fluence"), std::string::npos) << other;
+  const std::string negative =
+      error_of("[fuel]\ngraphite_conductivity_law = \"thermix-htr10\"\nfast_fluence = -1.0\n");
+  EXPECT_NE(negative.find("[fuel] fast_fluence = -1"), std::string::npos) << negative;
+  EXPECT_NE(error_of("[fuel]\ngraphite_conductivity_law = \"thermix\"\n").find("thermix-htr10"),
+            std::string::npos);
+}
+
 TEST(FuelConfig, BadInputNamesTheKey) {
   EXPECT_NE(error_of("[fuel]\ncore_radius = 0.026\n").find("core_radius"), std::string::npos);
   EXPECT_NE(error_of("[fuel]\ngraphite_conductivity_table = [[900.0, 3.0], [800.0, 2.0]]\n")
