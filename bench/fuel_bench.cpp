@@ -1,6 +1,7 @@
 // Conduction inside 30,000 pebbles (the paper's case 1 bed; docs/fuel.md): the steady profiles
 // written at the end of a steady run, and one transient step per exchange with k(T) and the
-// Butland-Maddison c_p (Picard iterations). Target (issue 12): < 5 % of a case-1 exchange
+// Butland-Maddison c_p (Picard iterations), and a transient exchange with the profiles as the
+// solid's heat store (store_exchange). Target (issue 12): < 5 % of a case-1 exchange
 // interval, i.e. < 5 % of 1000 DEM steps at ~150 steps/s on 2 threads = 0.33 s.
 #include <benchmark/benchmark.h>
 
@@ -55,8 +56,38 @@ void transient_step(benchmark::State& state) {
   state.counters["pebbles"] = pebbles;
 }
 
+/// One transient exchange with the profiles as the store (docs/fuel.md, "The profiles as the
+/// store"): `refreshes` linearisations of every pebble (two trial steps each, in parallel as
+/// coupling::ProfileSolidStore does; 1 for constant properties, ~3 for k(T) and c_p(T)), then the
+/// step itself.
+void store_exchange(benchmark::State& state) {
+  Bed b;
+  const bool nonlinear = state.range(0) != 0;
+  const auto refreshes = state.range(1);
+  BedFuel fuel(settings(nonlinear));
+  fuel.solve_steady(b.id, b.surface, b.power);
+  double sink = 0.0;
+  for (auto _ : state) {
+    for (double& t : b.surface) t += 0.5;
+    for (std::int64_t r = 0; r < refreshes; ++r) {
+#pragma omp parallel for schedule(dynamic, 64) reduction(+ : sink)
+      for (int i = 0; i < pebbles; ++i)
+        sink += fuel.trial_step_heat(b.id[i], b.surface[i], b.power[i], 0.05, 773.0) -
+                fuel.trial_step_heat(b.id[i], b.surface[i] + 1e-3, b.power[i], 0.05, 773.0);
+    }
+    fuel.step(b.id, b.surface, b.power, 0.05);
+  }
+  benchmark::DoNotOptimize(sink);
+  state.counters["pebbles"] = pebbles;
+}
+
 }  // namespace
 
+BENCHMARK(store_exchange)
+    ->ArgNames({"nonlinear", "refreshes"})
+    ->Args({0, 1})
+    ->Args({1, 3})
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(steady)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(transient_step)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 

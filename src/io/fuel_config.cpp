@@ -221,6 +221,11 @@ void fuel_kinds_of_dem_kinds(const Table& root, const DemCase& c, const FuelRule
     fuel::Material graphite = r.graphite, fz = r.fuel;
     if (!r.graphite_density_given) graphite.density = c.pebble.kinds[k].density;
     if (!r.fuel_density_given) fz.density = c.pebble.kinds[k].density;
+    if (t.has("specific_heat")) {  // the kind's own constant c_p, of all its zones
+      const double cp = t.number("specific_heat", 0.0, Range::positive());
+      for (fuel::Material* m : {&graphite, &fz})
+        m->heat_capacity = {fuel::HeatCapacityLaw::constant, cp};
+    }
     s.kinds.push_back(zoned_pebble(c.kind_names[k], R, core, fr, graphite, fz));
     s.power_shares.push_back(fr > 0.0 ? t.number("power_share", 1.0, Range::positive()) : 0.0);
   }

@@ -224,3 +224,28 @@ TEST(CoupledKindsCase, TheFuelKindsTakeTheDemCounts) {
   }
   EXPECT_EQ(graphite, 80);
 }
+
+// A kind's own constant c_p (`[pebbles.kindN] specific_heat`, all its zones): the heat its
+// profile stores, hence its share of a transient's solid heat (docs/fuel.md, "The profiles as the
+// store"), is m c_p dT with that c_p; the other kinds keep [fuel]'s.
+TEST(CoupledKindsCase, AKindsOwnSpecificHeatIsTheHeatItsProfileStores) {
+  const io::CoupledCase k =
+      read(text_with("[pebbles.kind1]\nname = \"fuel\"\nfraction = 0.8\n"
+                     "[pebbles.kind2]\nname = \"graphite\"\nfraction = 0.2\nfuel_radius = 0.0\n"
+                     "specific_heat = 710.0\n"));
+  const auto& s = k.fuel.settings;
+  ASSERT_EQ(s.kinds.size(), 2u);
+  EXPECT_EQ(s.kinds[1].zones[0].material.heat_capacity.value, 710.0);
+  EXPECT_EQ(s.kinds[0].zones[0].material.heat_capacity.value,
+            k.fluid.pebble.specific_heat);  // [fuel]'s, from [properties.pebble]
+  const double R = s.kinds[1].radius(), mass = 4.0 / 3.0 * 3.14159265358979 * R * R * R *
+                                               s.kinds[1].zones[0].material.density;
+  const fuel::PebbleConduction graphite(s.kinds[1], s.nodes), fuel_kind(s.kinds[0], s.nodes);
+  const std::vector<double> hot(static_cast<std::size_t>(s.nodes), 873.0);
+  EXPECT_NEAR(graphite.heat_content(hot, 773.0), mass * 710.0 * 100.0, 1e-9 * mass * 71000.0);
+  EXPECT_NEAR(fuel_kind.heat_content(hot, 773.0) / graphite.heat_content(hot, 773.0),
+              k.fluid.pebble.specific_heat / 710.0, 1e-12);
+  EXPECT_NE(error_of(text_with("[pebbles.kind1]\nfraction = 1.0\nspecific_heat = -5.0\n"))
+                .find("specific_heat"),
+            std::string::npos);
+}
