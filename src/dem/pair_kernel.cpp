@@ -191,13 +191,17 @@ struct Law {
 // pebble with up to eight partners costs one store and no branch that depends on its count.
 void FillOwners(const std::uint32_t* off, std::size_t first_pebble, std::size_t last_pebble,
                 PairBlock& out) {
+  // Whole vectors of eight or four lanes: element by element, GCC 12 writes eight scalar stores,
+  // each with its own address computation.
+  const hn::CappedTag<std::uint32_t, 8> d8;
+  const std::size_t lanes = hn::Lanes(d8);
   const std::uint32_t first = off[first_pebble];
   for (std::size_t i = first_pebble; i < last_pebble; ++i) {
-    const auto owner = static_cast<std::uint32_t>(i);
+    const auto owner = hn::Set(d8, static_cast<std::uint32_t>(i));
     std::uint32_t k = off[i] - first;
     const std::uint32_t end = off[i + 1] - first;
     do {
-      for (int l = 0; l < 8; ++l) out.list_owner[k + l] = owner;
+      for (std::size_t l = 0; l < 8; l += lanes) hn::StoreU(owner, d8, out.list_owner + k + l);
       k += 8;
     } while (k < end);
   }
@@ -215,6 +219,39 @@ constexpr auto compact_lanes = [] {
   }
   return table;
 }();
+
+// Moves the lanes of `touch` to the front of a vector, in order (the lanes after them are
+// unspecified), in registers: AVX-512 has an instruction for it (the register form of
+// vcompresspd; the memory form is microcoded on Zen 4); the other targets take one permutation
+// from compact_lanes.
+#if HWY_ARCH_X86 && HWY_TARGET == HWY_AVX3
+struct Packer {
+  __mmask8 mask;
+  std::uint32_t count;
+  explicit Packer(M touch)
+      : mask(touch.raw), count(static_cast<std::uint32_t>(__builtin_popcount(touch.raw))) {}
+  V operator()(V v) const { return V{_mm512_maskz_compress_pd(mask, v.raw)}; }
+  VI operator()(VI v) const { return VI{_mm512_maskz_compress_epi64(mask, v.raw)}; }
+};
+#else
+struct Packer {
+  Index to_d;
+  decltype(hn::IndicesFromVec(DI(), hn::Zero(DI()))) to_i;
+  std::uint32_t count;
+  explicit Packer(M touch) : Packer(LaneBits(touch)) {}
+  explicit Packer(unsigned bits)
+      : to_d(hn::IndicesFromVec(D(), hn::LoadU(DI(), compact_lanes[bits].data()))),
+        to_i(hn::IndicesFromVec(DI(), hn::LoadU(DI(), compact_lanes[bits].data()))),
+        count(static_cast<std::uint32_t>(__builtin_popcount(bits))) {}
+  static unsigned LaneBits(M touch) {
+    std::uint8_t bits[8] = {0};
+    hn::StoreMaskBits(D(), touch, bits);
+    return bits[0];
+  }
+  V operator()(V v) const { return hn::TableLookupLanes(v, to_d); }
+  VI operator()(VI v) const { return hn::TableLookupLanes(v, to_i); }
+};
+#endif
 
 // The history lanes of listed pairs that do not touch are zeroed (`lost`: a mask of pairs).
 HWY_INLINE void ClearLost(Vec3* history, M lost, std::size_t count, const Index* spread) {
@@ -270,6 +307,9 @@ void TouchingPairs(const PairInput& in, std::uint32_t first, std::uint32_t last,
       in.pairs > span + 8 ? static_cast<std::uint32_t>(in.pairs - 8) : 0;
   std::uint32_t next_prefetch = first;
   const V ru = hn::Set(d, in.uniform_radius);
+  // Lane numbers, built once: Iota inside the loop is eight scalar stores read back as one
+  // vector (a failed store-to-load forwarding on every iteration).
+  const VI lane_number = hn::Iota(di, 0);
   for (std::uint32_t k = first; k < last; k += static_cast<std::uint32_t>(lanes)) {
     for (; next_prefetch < k + lanes; next_prefetch += 8) {
       if (pf_at < pf_len) {
@@ -304,21 +344,16 @@ void TouchingPairs(const PairInput& in, std::uint32_t first, std::uint32_t last,
     // Compressed in registers by one permutation (compact_lanes) and stored whole: a compressing
     // store to memory (CompressStore on AVX-512) is microcoded and slow on AMD Zen 4, and GCC
     // copies the table of Highway's 64-bit Compress onto the stack at every call.
-    std::uint8_t bits[8] = {0};
-    hn::StoreMaskBits(d, touch, bits);
-    const std::int64_t* order = compact_lanes[bits[0]].data();
-    const Index to_d = hn::IndicesFromVec(d, hn::LoadU(di, order));
-    const auto to_i = hn::IndicesFromVec(di, hn::LoadU(di, order));
+    const Packer pack(touch);
     const std::uint32_t t = touching;
-    hn::StoreU(hn::TableLookupLanes(hn::Iota(di, static_cast<std::int64_t>(k)), to_i), di,
-               out.pair + t);
-    hn::StoreU(hn::TableLookupLanes(i, to_i), di, out.owner + t);
-    hn::StoreU(hn::TableLookupLanes(j, to_i), di, out.partner + t);
-    hn::StoreU(hn::TableLookupLanes(sep.x, to_d), d, out.dx + t);
-    hn::StoreU(hn::TableLookupLanes(sep.y, to_d), d, out.dy + t);
-    hn::StoreU(hn::TableLookupLanes(sep.z, to_d), d, out.dz + t);
-    hn::StoreU(hn::TableLookupLanes(dist2, to_d), d, out.dist2 + t);
-    touching += static_cast<std::uint32_t>(__builtin_popcount(bits[0]));
+    hn::StoreU(pack(hn::Add(lane_number, hn::Set(di, std::int64_t{k}))), di, out.pair + t);
+    hn::StoreU(pack(i), di, out.owner + t);
+    hn::StoreU(pack(j), di, out.partner + t);
+    hn::StoreU(pack(sep.x), d, out.dx + t);
+    hn::StoreU(pack(sep.y), d, out.dy + t);
+    hn::StoreU(pack(sep.z), d, out.dz + t);
+    hn::StoreU(pack(dist2), d, out.dist2 + t);
+    touching += pack.count;
     ClearLost(in.history + k, hn::AndNot(touch, valid), count, spread);
   }
   out.touching = touching;
