@@ -12,7 +12,7 @@
 //   build/bench/dem_bench                       # all
 //   build/bench/dem_bench --benchmark_filter='DenseBed/threads:1/'
 //   build/bench/dem_bench --benchmark_filter='DenseBed/threads:1/stack:1/simd:3'   # AVX2
-//   build/bench/dem_bench --benchmark_filter='SizeScaling'
+//   build/bench/dem_bench --benchmark_filter='SizeScaling/threads:1/simd:3'   # AVX2, 30k->240k
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
@@ -96,7 +96,12 @@ void DenseBed(benchmark::State& state) {
 void SizeScaling(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   omp_set_num_threads(threads);
-  dem::DemSystem small = make_system(1), large = make_system(8);
+  const auto simd = static_cast<dem::SimdTarget>(state.range(1));
+  if (!dem::simd_target_runs(simd)) {
+    state.SkipWithError("this CPU does not run that SIMD target");
+    return;
+  }
+  dem::DemSystem small = make_system(1, simd), large = make_system(8, simd);
   small.run(500);
   large.run(500);
   auto cost = [](dem::DemSystem& sys, int steps) {
@@ -124,9 +129,12 @@ void SizeScaling(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(SizeScaling)
-    ->ArgNames({"threads"})
-    ->Arg(1)
-    ->Arg(2)
+    ->ArgNames({"threads", "simd"})
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({1, 3})
+    ->Args({2, 3})
+    ->Args({1, 4})
     ->Iterations(15)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
