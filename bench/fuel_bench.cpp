@@ -71,9 +71,11 @@ void store_exchange(benchmark::State& state) {
     for (double& t : b.surface) t += 0.5;
     for (std::int64_t r = 0; r < refreshes; ++r) {
 #pragma omp parallel for schedule(dynamic, 64) reduction(+ : sink)
-      for (int i = 0; i < pebbles; ++i)
-        sink += fuel.trial_step_heat(b.id[i], b.surface[i], b.power[i], 0.05, 773.0) -
-                fuel.trial_step_heat(b.id[i], b.surface[i] + 1e-3, b.power[i], 0.05, 773.0);
+      for (int i = 0; i < pebbles; ++i) {
+        const auto [h0, h1] = fuel.trial_step_heats(b.id[i], b.surface[i], b.surface[i] + 1e-3,
+                                                    b.power[i], 0.05, 773.0);
+        sink += h1 - h0;
+      }
     }
     fuel.step(b.id, b.surface, b.power, 0.05);
   }

@@ -44,8 +44,7 @@ std::int64_t ProfileSolidStore::relinearise(const fluid::Fields& f, double moved
   for (std::int64_t i = 0; i < n; ++i) {
     if (moved >= 0.0 && std::abs(surface[i] - at_[i]) <= moved) continue;
     const double t0 = surface[i], t1 = t0 + step;
-    const double h0 = store_.trial_heat(id_[i], t0, power_[i], dt_, t_in_);
-    const double h1 = store_.trial_heat(id_[i], t1, power_[i], dt_, t_in_);
+    const auto [h0, h1] = store_.trial_heats(id_[i], t0, t1, power_[i], dt_, t_in_);
     beta_[i] = (h1 - h0) / step;
     alpha_[i] = h0 - beta_[i] * (t0 - t_in_);
     at_[i] = t0;

@@ -18,6 +18,7 @@
 /// beta exact to ~1e-10 J/K.)
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "coupling/cell_map.hpp"
@@ -40,9 +41,10 @@ class PebbleStore {
   /// Heat content of pebble `id` relative to a uniform `t_ref` [J] (it has a profile).
   virtual double heat(std::int64_t id, double t_ref) const = 0;
   /// Heat content relative to `t_ref` [J] after one implicit step of dt [s] from its profile now
-  /// with the surface held at `surface` [K] (the profile itself unchanged).
-  virtual double trial_heat(std::int64_t id, double surface, double power, double dt,
-                            double t_ref) const = 0;
+  /// with the surface held at `surface` [K], and after the same step at `surface2` (the profile
+  /// itself unchanged; called from several threads at once).
+  virtual std::pair<double, double> trial_heats(std::int64_t id, double surface, double surface2,
+                                                double power, double dt, double t_ref) const = 0;
   /// Whether every profile's heat after a step is exactly affine in its surface temperature
   /// (constant conductivities and heat capacities).
   virtual bool affine() const = 0;

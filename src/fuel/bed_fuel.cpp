@@ -117,13 +117,16 @@ double BedFuel::heat_content(std::int64_t id, double reference) const {
   return models_[slot_.at(id).kind].heat_content(profile(id), reference);
 }
 
-double BedFuel::trial_step_heat(std::int64_t id, double surface, double power, double dt,
-                                double reference) const {
+std::pair<double, double> BedFuel::trial_step_heats(std::int64_t id, double surface,
+                                                    double surface2, double power, double dt,
+                                                    double reference) const {
   const PebbleConduction& m = models_[slot_.at(id).kind];
   const std::span<const double> now = profile(id);
   std::vector<double> T(now.begin(), now.end());
-  m.step(T, dt, surface, power);
-  return m.heat_content(T, reference);
+  m.step(T, now, dt, surface, power);
+  const double first = m.heat_content(T, reference);
+  m.step(T, now, dt, surface2, power);  // from the first's result: a few Picard iterations
+  return {first, m.heat_content(T, reference)};
 }
 
 bool BedFuel::linear() const {

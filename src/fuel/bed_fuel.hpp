@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <span>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "fuel/conduction.hpp"
@@ -71,9 +72,10 @@ class BedFuel {
   /// Heat content of pebble `id` relative to a uniform `reference` temperature [K] [J].
   double heat_content(std::int64_t id, double reference) const;
   /// The same after one implicit step of dt from its profile now with the surface held at
-  /// `surface` and power `power`; the profile itself is unchanged (thread-safe).
-  double trial_step_heat(std::int64_t id, double surface, double power, double dt,
-                         double reference) const;
+  /// `surface` and power `power`, and after the same step at `surface2` (its Picard iteration
+  /// started from the first's result); the profile itself is unchanged (thread-safe).
+  std::pair<double, double> trial_step_heats(std::int64_t id, double surface, double surface2,
+                                             double power, double dt, double reference) const;
   /// Every kind has constant properties: a step's heat content is affine in the surface
   /// temperature.
   bool linear() const;

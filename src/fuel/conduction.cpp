@@ -150,6 +150,12 @@ void PebbleConduction::step(std::span<double> T, double dt, double surface, doub
   solve(T, dt, old, surface, power);
 }
 
+void PebbleConduction::step(std::span<double> T, std::span<const double> old, double dt,
+                            double surface, double power) const {
+  assert(dt > 0.0 && T.size() == old.size());
+  solve(T, dt, old, surface, power);
+}
+
 double PebbleConduction::heat_content(std::span<const double> T, double reference) const {
   double e = 0.0;
   for (int i = 0; i < nodes(); ++i) e += storage(i, T[i], reference);

@@ -35,6 +35,10 @@ class PebbleConduction {
   void solve_steady(std::span<double> T, double surface_temperature, double power) const;
   /// One implicit step of dt from T (overwritten) with the surface held at surface_temperature.
   void step(std::span<double> T, double dt, double surface_temperature, double power) const;
+  /// The same step from the profile `old`, with T (overwritten) as the first guess of the
+  /// Picard iteration for k(T) and c_p(T) (e.g. the same step at a nearby surface temperature).
+  void step(std::span<double> T, std::span<const double> old, double dt, double surface_temperature,
+            double power) const;
 
   /// Heat content sum m h(T) [J] relative to a uniform `reference` temperature [K] (h from
   /// 300 K by default, materials.hpp).

@@ -57,9 +57,9 @@ class FuelTemperatures : public coupling::PebbleStore {
     bed_.solve_steady(id, surface, power, !all);
   }
   double heat(std::int64_t id, double t_ref) const override { return bed_.heat_content(id, t_ref); }
-  double trial_heat(std::int64_t id, double surface, double power, double dt,
-                    double t_ref) const override {
-    return bed_.trial_step_heat(id, surface, power, dt, t_ref);
+  std::pair<double, double> trial_heats(std::int64_t id, double surface, double surface2,
+                                        double power, double dt, double t_ref) const override {
+    return bed_.trial_step_heats(id, surface, surface2, power, dt, t_ref);
   }
   bool affine() const override { return bed_.linear(); }
   void step(std::span<const std::int64_t> id, std::span<const double> surface,
