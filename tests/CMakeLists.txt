@@ -11,9 +11,12 @@ function(pebsim_test name source)
   target_compile_definitions(${name} PRIVATE PEBSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              PEBSIM_BINARY="$<TARGET_FILE:pebsim>")
   # Scratch files go below the build folder (TMPDIR), so that two build folders testing at once
-  # (worktrees, a sanitized build beside the plain one) never share them.
+  # (worktrees, a sanitized build beside the plain one) never share them. OpenMP threads wait
+  # passively, as pebsim's own (src/core/openmp_wait.hpp): ctest -j2 runs two tests on 2 cores,
+  # and a test's spinning threads would burn the core the other test needs.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${name}"
-                       ENVIRONMENT "TMPDIR=${pebsim_test_tmp}")
+                       ENVIRONMENT "TMPDIR=${pebsim_test_tmp}" ENVIRONMENT_MODIFICATION
+                       "OMP_WAIT_POLICY=set:PASSIVE")
 endfunction()
 
 # Every tests/<dir>/<file>_test.cpp becomes a test executable linked to the whole library.
