@@ -104,9 +104,8 @@ ExchangeReport Coupler::exchange(dem::DemSystem& sys, FieldUpdate update, double
       profiles =
           std::make_unique<ProfileSolidStore>(*store_, map_, p, std::move(power), time_step,
                                               fluid_.flow.inlet_temperature, grid_.cell_count());
-      profiles->prime(solver_->fields());  // at the old level's T_s
     }
-    if (books) solver_->set_old_solid_energy(mapped_solid_heat(p, profiles.get()));
+    if (books) solver_->set_old_solid_energy(mapped_solid_heat(p));
     solver_->set_solid_store(profiles.get());
     r.solve = solver_->step(time_step);
     if (profiles) {
@@ -199,17 +198,10 @@ double Coupler::pebble_heat(std::int64_t id) const {
   return it == pebble_heat_.end() ? 0.0 : it->second;
 }
 
-std::vector<double> Coupler::mapped_solid_heat(const dem::ParticleSet& p,
-                                               const ProfileSolidStore* profiles) {
+std::vector<double> Coupler::mapped_solid_heat(const dem::ParticleSet& p) {
   const fluid::Fields& f = solver_->fields();  // still the old level
   const double t_in = fluid_.flow.inlet_temperature;
   std::vector<double> heat(static_cast<std::size_t>(grid_.cell_count()), 0.0);
-  std::vector<double> beta;  // the profiles' heat capacities by particle
-  if (profiles) {
-    beta.assign(p.size(), 0.0);
-    for (std::size_t k = 0; k < profiles->particles().size(); ++k)
-      beta[profiles->particles()[k]] = profiles->beta()[k];
-  }
   std::unordered_map<std::int64_t, double> kept;
   kept.reserve(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -230,16 +222,8 @@ std::vector<double> Coupler::mapped_solid_heat(const dem::ParticleSet& p,
       books_.inserted_j += q;
     }
     kept[p.id[i]] = q;
-    if (!(weight > 0.0)) continue;
-    double mean = 0.0;  // the old T_s over the pebble's cells, by heat weight
-    for (auto k = b; k < e; ++k)
-      mean += heat_weight(map_, k) * f.solid_temperature[map_.cell[k]] / weight;
-    const double capacity =
-        profiles ? beta[i] : weight * fluid_.pebble.density * fluid_.pebble.specific_heat_at(mean);
-    for (auto k = b; k < e; ++k)
-      if (const double w = heat_weight(map_, k); w > 0.0)
-        heat[map_.cell[k]] +=
-            (q + capacity * (f.solid_temperature[map_.cell[k]] - mean)) * w / weight;
+    if (weight > 0.0)
+      for (auto k = b; k < e; ++k) heat[map_.cell[k]] += q * heat_weight(map_, k) / weight;
   }
   for (const auto& [id, q] : pebble_heat_)
     if (!kept.count(id)) books_.removed_j += q;

@@ -144,13 +144,8 @@ class Coupler {
  private:
   void solve_fresh();
   /// The old solid heat per cell: the pebbles' heat at their new positions (map_), pebbles new
-  /// since the last solve bringing the heat of their cells' old T_s. A pebble's heat goes to its
-  /// cells by heat weight, each share moved by beta_i (T_s,c - mean T_s) with beta_i its heat
-  /// capacity (`profiles`' linearisation, else the lumped m c_s): the shares still sum to its
-  /// heat, and a pebble at rest gives each cell the heat of the cell's own T_s (no spurious
-  /// storage between cells of unlike T_s).
-  std::vector<double> mapped_solid_heat(const dem::ParticleSet& p,
-                                        const ProfileSolidStore* profiles);
+  /// since the last solve bringing the heat of their cells' old T_s.
+  std::vector<double> mapped_solid_heat(const dem::ParticleSet& p);
   /// Shares each cell's new solid heat among its pebbles by their heat weights (a lone pebble
   /// keeps its heat).
   void distribute_solid_heat(const dem::ParticleSet& p);

@@ -19,7 +19,6 @@ ProfileSolidStore::ProfileSolidStore(PebbleStore& store, const CellMap& m,
       }
     offset_.push_back(cell_.size());
     id_.push_back(p.id[i]);
-    particle_.push_back(i);
     power_.push_back(power[i]);
   }
   alpha_.assign(id_.size(), 0.0);
@@ -55,11 +54,6 @@ std::int64_t ProfileSolidStore::relinearise(const fluid::Fields& f, double moved
   return count;
 }
 
-void ProfileSolidStore::prime(const fluid::Fields& f) {
-  if (!linearised_) relinearise(f, -1.0);
-  linearised_ = true;
-}
-
 bool ProfileSolidStore::refresh(const fluid::Fields& f) {
   if (store_.affine() || !linearised_) return false;
   return relinearise(f, kRelinearise) > 0;
@@ -67,7 +61,8 @@ bool ProfileSolidStore::refresh(const fluid::Fields& f) {
 
 void ProfileSolidStore::linearise(const fluid::Fields& f, std::vector<double>& a,
                                   std::vector<double>& b) {
-  prime(f);
+  if (!linearised_) relinearise(f, -1.0);
+  linearised_ = true;
   a.assign(static_cast<std::size_t>(cells_), 0.0);
   b.assign(static_cast<std::size_t>(cells_), 0.0);
   for (std::size_t i = 0; i < id_.size(); ++i)

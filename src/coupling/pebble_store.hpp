@@ -67,14 +67,8 @@ class ProfileSolidStore : public fluid::SolidStore {
   void linearise(const fluid::Fields& f, std::vector<double>& a, std::vector<double>& b) override;
   bool refresh(const fluid::Fields& f) override;
 
-  /// The first linearisation, at the surface temperatures of `f` (the old level's T_s at the
-  /// pebbles' new positions): the heat capacities beta the coupler spreads the old heat with.
-  void prime(const fluid::Fields& f);
-  /// The pebbles held (not lone), their particle indices in `p`, powers, heat capacities
-  /// dH/dT_surf [J/K] of the current linearisation, and their surface temperatures in `f`.
+  /// The pebbles held (not lone), their powers, and their surface temperatures in `f`.
   const std::vector<std::int64_t>& ids() const { return id_; }
-  const std::vector<std::size_t>& particles() const { return particle_; }
-  const std::vector<double>& beta() const { return beta_; }
   const std::vector<double>& power() const { return power_; }
   std::vector<double> surfaces(const fluid::Fields& f) const;
   /// Re-linearisations of single pebbles so far (the first linearisation of each counted too).
@@ -88,7 +82,6 @@ class ProfileSolidStore : public fluid::SolidStore {
   double dt_, t_in_;
   int cells_;
   std::vector<std::int64_t> id_;
-  std::vector<std::size_t> particle_;
   std::vector<double> power_;
   std::vector<std::size_t> offset_;  ///< into cell_, share_ per held pebble
   std::vector<int> cell_;

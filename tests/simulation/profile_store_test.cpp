@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <vector>
 
 #include "core/constants.hpp"
@@ -118,43 +117,4 @@ TEST(ProfileStore, ConstantPropertiesBooksCloseWithMovingPebbles) {
 
 TEST(ProfileStore, GraphiteHeatCapacityBooksCloseWithMovingPebbles) {
   expect_books_close(run(true));
-}
-
-// A bed at rest in its steady state stays there when advanced: each steady profile is a fixed
-// point of its implicit step at its own surface temperature, and the old heat goes back to each
-// cell at the cell's own T_s (Coupler::mapped_solid_heat), so nothing is stored and the fields do
-// not move. Before, a pebble's heat went to its cells in plain shares of its mean, a spurious
-// storage between cells of unlike T_s: 11 K in 0.15 s here (15 K with the lumped store).
-double drift_at_rest(bool profiles, bool graphite) {
-  io::CaseFile file{mini_case};
-  const io::DemCase dem = io::read_dem_case(file);
-  fluid::FluidSettings fluid = io::read_fluid_settings(file.root());
-  if (graphite) fluid.pebble.law = fluid::PebbleLaw::graphite;
-  fluid.solver.energy_tolerance = 1e-9;
-  io::CouplingConfig coupling = io::read_coupling_config(file.root());
-  coupling.settings.mode = coupling::CouplingSettings::Mode::transient;
-  const io::FuelConfig fc = io::read_fuel_config(file.root(), dem.pebble.radius, fluid.pebble);
-  simulation::FuelTemperatures fuel(fc.settings, true);
-  coupling::Coupler cp{fluid::Grid(dem.cavity, coupling.grid), fluid, coupling.settings};
-  if (profiles) cp.set_pebble_store(&fuel);
-  dem::DemSystem sys{dem.cavity, dem.dem, lattice(dem.pebble.radius, dem.pebble.density)};
-  cp.exchange(sys, coupling::FieldUpdate::steady);
-  const std::vector<double> ts0 = cp.solver().fields().solid_temperature;
-  const double pebbles0 = cp.heat_books().pebbles_j;
-  for (int k = 0; k < 3; ++k) cp.exchange(sys, coupling::FieldUpdate::advance, 0.05);
-  const std::vector<double>& ts = cp.solver().fields().solid_temperature;
-  double moved = 0.0, hottest = 0.0;
-  for (std::size_t c = 0; c < ts.size(); ++c)
-    if (fluid::has_solid(cp.solver().fields(), static_cast<int>(c))) {
-      moved = std::max(moved, std::abs(ts[c] - ts0[c]));
-      hottest = std::max(hottest, ts0[c] - fluid.flow.inlet_temperature);
-    }
-  EXPECT_GT(hottest, 10.0);
-  EXPECT_NEAR(cp.heat_books().pebbles_j, pebbles0, 1e-9 * pebbles0);
-  return moved;
-}
-
-TEST(ProfileStore, ABedAtRestInItsSteadyStateStaysThere) {
-  EXPECT_LT(drift_at_rest(true, true), 1e-6);    // the profiles, graphite c_p(T)
-  EXPECT_LT(drift_at_rest(false, false), 1e-6);  // the lumped store, constant c_s
 }
