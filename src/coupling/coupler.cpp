@@ -106,14 +106,14 @@ ExchangeReport Coupler::exchange(dem::DemSystem& sys, FieldUpdate update, double
                                               fluid_.flow.inlet_temperature, grid_.cell_count());
     }
     if (books) solver_->set_old_solid_energy(mapped_solid_heat(p));
-    solver_->set_solid_store(profiles.get());
+    // Kept from here on: the solver's books refer to it, also after a step that failed.
+    step_store_ = std::move(profiles);
+    solver_->set_solid_store(step_store_.get());
     r.solve = solver_->step(time_step);
-    if (profiles) {
-      step_profiles(p, *profiles, time_step);
-      step_store_ = std::move(profiles);
-    } else if (books) {
+    if (step_store_)
+      step_profiles(p, *step_store_, time_step);
+    else if (books)
       distribute_solid_heat(p);
-    }
   }
   const auto& f = solver_->fields();
   const FluidForces ff =
