@@ -76,44 +76,9 @@ ExchangeReport Coupler::exchange(dem::DemSystem& sys, FieldUpdate update, double
   if (update == FieldUpdate::steady || !solver_) {
     solve_fresh();
     r.solve = solver_->solve_steady();
-    if (books) {  // the books start here: every pebble's heat from the steady fields
-      pebble_heat_.clear();
-      books_ = {};
-      inserted_volume_.clear();
-      inserted_ids_.clear();
-      step_store_.reset();
-      if (store_) {
-        start_profiles(p, store_->powers(p, map_, solver_->fields()), true);
-        books_.pebbles_j = 0.0;
-        for (const std::int64_t id : p.id)
-          books_.pebbles_j += pebble_heat_[id] = store_->heat(id, fluid_.flow.inlet_temperature);
-      } else {
-        distribute_solid_heat(p);
-      }
-    }
+    if (books) start_books(p);
   } else if (update == FieldUpdate::advance && time_step > 0.0) {
-    if (books) set_old_level_with_inserted();
-    solver_->set_porosity(porosity_, solid_fraction_);
-    if (!cell_power_.empty()) solver_->set_power(cell_power_);
-    solver_->set_pebble_velocity(velocity_r_, velocity_z_);
-    solver_->set_pebble_diameter(diameter_);
-    std::unique_ptr<ProfileSolidStore> profiles;
-    if (books && store_) {  // the step's power; new pebbles start at the old level's T_s
-      std::vector<double> power = store_->powers(p, map_, solver_->fields());
-      start_profiles(p, power, false);
-      profiles =
-          std::make_unique<ProfileSolidStore>(*store_, map_, p, std::move(power), time_step,
-                                              fluid_.flow.inlet_temperature, grid_.cell_count());
-    }
-    if (books) solver_->set_old_solid_energy(mapped_solid_heat(p));
-    // Kept from here on: the solver's books refer to it, also after a step that failed.
-    step_store_ = std::move(profiles);
-    solver_->set_solid_store(step_store_.get());
-    r.solve = solver_->step(time_step);
-    if (step_store_)
-      step_profiles(p, *step_store_, time_step);
-    else if (books)
-      distribute_solid_heat(p);
+    r.solve = advance(p, time_step, books);
   }
   const auto& f = solver_->fields();
   const FluidForces ff =
@@ -143,6 +108,48 @@ ExchangeReport Coupler::exchange(dem::DemSystem& sys, FieldUpdate update, double
   last_pressure_drop_ = dp;
   r.index = ++index_;
   r.wall_time_s = timer.seconds();
+  return r;
+}
+
+void Coupler::start_books(const dem::ParticleSet& p) {
+  pebble_heat_.clear();
+  books_ = {};
+  inserted_volume_.clear();
+  inserted_ids_.clear();
+  step_store_.reset();
+  if (!store_) {
+    distribute_solid_heat(p);
+    return;
+  }
+  start_profiles(p, store_->powers(p, map_, solver_->fields()), true);
+  books_.pebbles_j = 0.0;
+  for (const std::int64_t id : p.id)
+    books_.pebbles_j += pebble_heat_[id] = store_->heat(id, fluid_.flow.inlet_temperature);
+}
+
+fluid::SolveReport Coupler::advance(const dem::ParticleSet& p, double time_step, bool books) {
+  if (books) set_old_level_with_inserted();
+  solver_->set_porosity(porosity_, solid_fraction_);
+  if (!cell_power_.empty()) solver_->set_power(cell_power_);
+  solver_->set_pebble_velocity(velocity_r_, velocity_z_);
+  solver_->set_pebble_diameter(diameter_);
+  std::unique_ptr<ProfileSolidStore> profiles;
+  if (books && store_) {  // the step's power; new pebbles start at the old level's T_s
+    std::vector<double> power = store_->powers(p, map_, solver_->fields());
+    start_profiles(p, power, false);
+    profiles =
+        std::make_unique<ProfileSolidStore>(*store_, map_, p, std::move(power), time_step,
+                                            fluid_.flow.inlet_temperature, grid_.cell_count());
+  }
+  if (books) solver_->set_old_solid_energy(mapped_solid_heat(p));
+  // Kept from here on: the solver's books refer to it, also after a step that failed.
+  step_store_ = std::move(profiles);
+  solver_->set_solid_store(step_store_.get());
+  fluid::SolveReport r = solver_->step(time_step);
+  if (step_store_)
+    step_profiles(p, *step_store_, time_step);
+  else if (books)
+    distribute_solid_heat(p);
   return r;
 }
 

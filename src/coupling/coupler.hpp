@@ -149,6 +149,11 @@ class Coupler {
   /// Shares each cell's new solid heat among its pebbles by their heat weights (a lone pebble
   /// keeps its heat).
   void distribute_solid_heat(const dem::ParticleSet& p);
+  /// Transient, after the first (steady) solve: the books start from the pebbles' heat (their
+  /// profiles' with a pebble store, else their shares of the cells' solid heat).
+  void start_books(const dem::ParticleSet& p);
+  /// FieldUpdate::advance by time_step > 0 (`books`: transient mode's heat books).
+  fluid::SolveReport advance(const dem::ParticleSet& p, double time_step, bool books);
   /// With a pebble store: steady profiles for the pebbles of `p` without one (`all`: for every
   /// pebble) at the surface temperatures of the solver's fields and the powers `power`.
   void start_profiles(const dem::ParticleSet& p, const std::vector<double>& power, bool all);
