@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../support/test_cases.hpp"
+#include "../support/transient_bed.hpp"
 #include "coupling/coupler.hpp"
 #include "io/case_file.hpp"
 #include "io/coupling_config.hpp"
@@ -21,30 +22,12 @@
 
 using namespace pebsim;
 
+using pebsim::testing::fluid_heat;
+using pebsim::testing::lattice;
+
 namespace {
 
 const std::string mini_case = std::string(PEBSIM_SOURCE_DIR) + "/cases/mini/fhr-coupled.toml";
-
-/// A loose lattice of pebbles in the mini core's cylinder (r = 0.24 m, z from -0.1 m): 8 layers
-/// of ~37, well apart, so that the buoyant pebbles rise and cross cells during the transient.
-dem::ParticleSet lattice(double radius, double density) {
-  dem::ParticleSet p;
-  std::int64_t id = 0;
-  for (int layer = 0; layer < 8; ++layer)
-    for (int i = -3; i <= 3; ++i)
-      for (int j = -3; j <= 3; ++j) {
-        const double x = 0.064 * i + 0.01 * (layer % 2), y = 0.064 * j;
-        if (std::hypot(x, y) > 0.24 - radius - 0.005) continue;
-        p.add(id++, {x, y, -0.065 + 0.066 * layer}, radius, density);
-      }
-  return p;
-}
-
-double fluid_heat(const coupling::Coupler& cp) {
-  double e = 0.0;
-  for (double v : cp.solver().stored_heat().fluid) e += v;
-  return e;
-}
 
 }  // namespace
 
