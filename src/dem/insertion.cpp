@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <climits>
 #include <cmath>
-#include <unordered_map>
 
 #include "core/error.hpp"
 #include "core/stop.hpp"
@@ -11,38 +10,59 @@
 namespace pebsim::dem {
 
 namespace {
-// Sparse hash grid of sphere centres for overlap checks during insertion.
+/// Dense grid of sphere centres over a box, for the overlap checks of an insertion. A cell is at
+/// least one largest diameter wide, so a sphere can only touch spheres of its own and the 26
+/// neighbouring cells; each cell lists its spheres through `next_` (a linked list in arrays).
 class OverlapGrid {
  public:
-  explicit OverlapGrid(double cell) : cell_(cell) {}
+  /// The box [lo, hi] holds every centre added or tested (the grid pads it by one cell);
+  /// `reach`: the largest sum of two radii.
+  OverlapGrid(const Vec3& lo, const Vec3& hi, double reach) : lo_(lo) {
+    // At most ~4 M cells (an absurd pebble size in a big cavity widens the cells instead).
+    const double volume =
+        (hi.x - lo.x + 2 * reach) * (hi.y - lo.y + 2 * reach) * (hi.z - lo.z + 2 * reach);
+    cell_ = std::max(reach, std::cbrt(volume / max_cells));
+    lo_ = lo - Vec3{cell_, cell_, cell_};
+    nx_ = extent(hi.x - lo_.x), ny_ = extent(hi.y - lo_.y), nz_ = extent(hi.z - lo_.z);
+    head_.assign(static_cast<std::size_t>(nx_) * ny_ * nz_, -1);
+  }
+  /// Adds a sphere; one whose centre lies outside the box is not kept (no test reaches it).
   void add(const Vec3& p, double r) {
-    grid_[key(cell_index(p.x), cell_index(p.y), cell_index(p.z))].push_back(items_.size());
+    const std::int64_t cx = index(p.x - lo_.x), cy = index(p.y - lo_.y), cz = index(p.z - lo_.z);
+    if (cx < 0 || cy < 0 || cz < 0 || cx >= nx_ || cy >= ny_ || cz >= nz_) return;
+    const std::size_t c = cell(cx, cy, cz);
+    next_.push_back(head_[c]);
+    head_[c] = static_cast<std::int64_t>(items_.size());
     items_.push_back({p, r});
   }
+  /// Whether a sphere at p (inside the box) of radius r overlaps one added.
   bool overlaps(const Vec3& p, double r) const {
-    const std::int64_t cx = cell_index(p.x), cy = cell_index(p.y), cz = cell_index(p.z);
-    for (std::int64_t dz = -1; dz <= 1; ++dz)
-      for (std::int64_t dy = -1; dy <= 1; ++dy)
-        for (std::int64_t dx = -1; dx <= 1; ++dx) {
-          auto it = grid_.find(key(cx + dx, cy + dy, cz + dz));
-          if (it == grid_.end()) continue;
-          for (std::size_t k : it->second) {
+    const std::int64_t cx = index(p.x - lo_.x), cy = index(p.y - lo_.y), cz = index(p.z - lo_.z);
+    for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0); z <= std::min(cz + 1, nz_ - 1); ++z)
+      for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y)
+        for (std::int64_t x = std::max<std::int64_t>(cx - 1, 0); x <= std::min(cx + 1, nx_ - 1);
+             ++x)
+          for (std::int64_t k = head_[cell(x, y, z)]; k >= 0; k = next_[k]) {
             const double reach = r + items_[k].second;
             if (norm2(items_[k].first - p) < reach * reach) return true;
           }
-        }
     return false;
   }
 
  private:
-  std::int64_t cell_index(double v) const {
-    return static_cast<std::int64_t>(std::floor(v / cell_));
+  static constexpr double max_cells = 4.0e6;
+  std::int64_t index(double offset) const {
+    return static_cast<std::int64_t>(std::floor(offset / cell_));
   }
-  static std::int64_t key(std::int64_t x, std::int64_t y, std::int64_t z) {
-    return ((z & 0xFFFFF) << 40) | ((y & 0xFFFFF) << 20) | (x & 0xFFFFF);
+  std::int64_t extent(double length) const { return std::max<std::int64_t>(1, index(length) + 2); }
+  std::size_t cell(std::int64_t x, std::int64_t y, std::int64_t z) const {
+    return static_cast<std::size_t>((z * ny_ + y) * nx_ + x);
   }
-  double cell_;
-  std::unordered_map<std::int64_t, std::vector<std::size_t>> grid_;
+  Vec3 lo_;
+  double cell_ = 0.0;
+  std::int64_t nx_ = 0, ny_ = 0, nz_ = 0;
+  std::vector<std::int64_t> head_;  // per cell: its last sphere, -1 when empty
+  std::vector<std::int64_t> next_;  // per sphere: the cell's sphere added before it
   std::vector<std::pair<Vec3, double>> items_;
 };
 
@@ -84,13 +104,13 @@ ParticleSet insert_random(const geometry::Cavity& cavity, const InsertionRegion&
                           std::int64_t count, const PebbleSpec& spec, const ParticleSet& existing,
                           std::mt19937_64& rng, std::int64_t first_id) {
   const double r_max = spec.max_radius();
-  OverlapGrid grid(2.0 * r_max);
+  const double r_wall = cavity.side().r_max();
+  OverlapGrid grid({-r_wall, -r_wall, region.z_min}, {r_wall, r_wall, region.z_max}, 2.0 * r_max);
   for (std::size_t i = 0; i < existing.size(); ++i) {
     const Vec3& p = existing.position[i];
     if (p.z > region.z_min - 2 * r_max && p.z < region.z_max + 2 * r_max)
       grid.add(p, existing.radius[i]);
   }
-  const double r_wall = cavity.side().r_max();
   std::uniform_real_distribution<double> ux(-r_wall, r_wall), uz(region.z_min, region.z_max);
   ParticleSet out;
   // Give up after many consecutive misses: the region is as full as random insertion gets.

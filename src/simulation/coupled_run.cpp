@@ -238,10 +238,10 @@ class CoupledRun {
     if (st_.phase == Phase::fill && sys_.steps() >= st_.next_insert_step) insert();
     phase_name_ = st_.phase == Phase::fill ? "fill" : "pack";
     Timer t;
-    sys_.step();
+    sys_.run(steps_to_next_event());
     dem_seconds_ += t.seconds();
     out_->maybe(sys_);
-    if (options_.progress && sys_.steps() % 100 == 0)
+    if (options_.progress && sys_.steps() % progress_interval == 0)
       progress.update(sys_.steps(), sys_.time(), sys_.energy().kinetic());
     if (!schedule_.exchange_due(sys_.steps())) return;
     exchange(schedule_.regular_solve(coupler_.has_fields()));
@@ -254,6 +254,23 @@ class CoupledRun {
     if (schedule_.checkpoint_due(last_.index))
       checkpoint_.write(folder_->path(), sys_, coupler_, st_);
     if (converged) status_ = io::RunStatus::completed, converged_ = true;
+  }
+
+  /// The DEM steps up to the next step at which the loop acts (progress, exchange, insertion,
+  /// output, planned stop, max_time), at least 1: advanced in one DemSystem::run, which fuses
+  /// each step's closing half kick with the next one's opening kick (the same numbers as step by
+  /// step, in one pass over the pebbles fewer per step). At most progress_interval steps, so
+  /// that a stop is seen within ~0.1 s.
+  std::int64_t steps_to_next_event() const {
+    const std::int64_t now = sys_.steps();
+    std::int64_t n = progress_interval - now % progress_interval;
+    const std::int64_t exchange = k_.coupling.settings.exchange_interval;
+    n = std::min(n, exchange - now % exchange);
+    if (st_.phase == Phase::fill) n = std::min(n, st_.next_insert_step - now);
+    if (k_.coupling.settings.stop_at_step > 0)
+      n = std::min(n, k_.coupling.settings.stop_at_step - now);
+    n = std::min(n, max_steps_ - now);
+    return out_->steps_until_due(sys_, std::max<std::int64_t>(1, n));
   }
 
   /// What the steady test keeps of this exchange.
@@ -441,6 +458,7 @@ class CoupledRun {
   coupling::Coupler coupler_;
   std::unique_ptr<FuelTemperatures> fuel_;  ///< [fuel] enabled: the profiles inside the pebbles
   RunState st_;
+  static constexpr std::int64_t progress_interval = 100;  // steps between progress lines
   std::int64_t batch_steps_ = 1, max_steps_ = 0;
   std::unique_ptr<io::OutputFolder> folder_;
   std::unique_ptr<DemOutputs> out_;

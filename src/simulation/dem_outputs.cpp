@@ -65,10 +65,26 @@ void DemOutputs::final_state(const dem::DemSystem& sys, const geometry::Cavity& 
   }
 }
 
+bool DemOutputs::vtk_due(double time) const {
+  return cfg_.vtk_interval > 0.0 && time - last_vtk_time_ >= cfg_.vtk_interval - 1e-12;
+}
+
 void DemOutputs::maybe(const dem::DemSystem& sys, const std::vector<double>& temperature) {
   if (sys.steps() % cfg_.log_interval == 0) log(sys);
-  if (cfg_.vtk_interval > 0.0 && sys.time() - last_vtk_time_ >= cfg_.vtk_interval - 1e-12)
-    vtk(sys, temperature);
+  if (vtk_due(sys.time())) vtk(sys, temperature);
+}
+
+std::int64_t DemOutputs::steps_until_due(const dem::DemSystem& sys, std::int64_t limit) const {
+  const std::int64_t log_in = cfg_.log_interval - sys.steps() % cfg_.log_interval;
+  limit = std::max<std::int64_t>(1, std::min(limit, log_in));
+  // The clock as DemSystem::run advances it (one addition of dt per step), so the frame falls
+  // on the step a step-by-step run would write it.
+  double t = sys.time();
+  for (std::int64_t k = 1; k <= limit; ++k) {
+    t += sys.time_step();
+    if (vtk_due(t)) return k;
+  }
+  return limit;
 }
 
 }  // namespace pebsim::simulation

@@ -40,8 +40,13 @@ class DemOutputs {
   void carry_log(const std::vector<std::string>& rows) { log_.rows(rows); }
   /// Log and VTK when their intervals have passed.
   void maybe(const dem::DemSystem& sys, const std::vector<double>& temperature = {});
+  /// The fewest steps from now after which maybe() writes something, at most `limit` (>= 1):
+  /// the steps a caller may advance in one DemSystem::run before calling maybe() again.
+  std::int64_t steps_until_due(const dem::DemSystem& sys, std::int64_t limit) const;
 
  private:
+  /// Whether a VTK frame is due at simulated time `time` [s].
+  bool vtk_due(double time) const;
   /// Each pebble's kind name in particle order (empty with one kind).
   std::vector<std::string> kind_per_pebble(const dem::DemSystem& sys) const;
 

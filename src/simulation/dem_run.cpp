@@ -46,9 +46,14 @@ void report_settling(const dem::DemSystem& sys, const io::SettleConfig& settle,
 /// The timed dense phase on the settled bed (the benchmark of SPEC section 7).
 io::DensePhaseSummary timed_dense_phase(dem::DemSystem& sys, std::int64_t steps, int threads) {
   Timer t;
-  for (std::int64_t k = 0; k < steps && !stop_requested(); ++k) sys.step();
+  StepHooks runs;  // runs of up to 100 steps: a stop is seen within them
+  runs.steps_until = [](const dem::DemSystem&, std::int64_t limit) {
+    return std::min<std::int64_t>(limit, 100);
+  };
+  const std::int64_t first = sys.steps();
+  advance(sys, steps, runs);
   io::DensePhaseSummary d;
-  d.steps = steps;
+  d.steps = sys.steps() - first;  // fewer when a stop came
   d.wall_time_s = t.seconds();
   d.particle_steps_per_second =
       static_cast<double>(sys.particles().size()) * static_cast<double>(d.steps) / d.wall_time_s;
@@ -97,7 +102,11 @@ io::RunSummary run_dem_case(const io::DemCase& c, const RunOptions& options) {
   std::string phase = "fill";
   const auto max_steps = static_cast<std::int64_t>(std::ceil(c.settle.max_time / c.dem.time_step));
   Progress progress(c.name, max_steps);
-  const StepHook after_step = [&](dem::DemSystem& s) {
+  StepHooks hooks;
+  hooks.steps_until = [&](const dem::DemSystem& s, std::int64_t limit) {
+    return out.steps_until_due(s, std::min(limit, 100 - s.steps() % 100));
+  };
+  hooks.after = [&](dem::DemSystem& s) {
     out.maybe(s);
     if (options.progress && s.steps() % 100 == 0)
       progress.update(s.steps(), s.time(), s.energy().kinetic());
@@ -107,7 +116,7 @@ io::RunSummary run_dem_case(const io::DemCase& c, const RunOptions& options) {
   };
   try {
     // 1. Fill: a lattice at once, or random batches until every pebble is in.
-    fill_cavity(sys, c, rng, on_insert, after_step);
+    fill_cavity(sys, c, rng, on_insert, hooks);
     spdlog::info("{} pebbles inserted at t = {:.3f} s (dt = {:.3g} s, Rayleigh {:.3g} s)",
                  sys.particles().size(), sys.time(), sys.time_step(), sys.rayleigh_step());
     out.log(sys);
@@ -115,7 +124,7 @@ io::RunSummary run_dem_case(const io::DemCase& c, const RunOptions& options) {
 
     // 2. Settle: until the mean kinetic energy per pebble is below the threshold.
     phase = "settle";
-    settled_step = settle_bed(sys, c.settle, after_step);
+    settled_step = settle_bed(sys, c.settle, hooks);
     progress.finish();
     report_settling(sys, c.settle, settled_step);
 

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/constants.hpp"
@@ -40,8 +41,18 @@ std::size_t insert_batch(dem::DemSystem& sys, const io::DemCase& c, std::mt19937
   return added;
 }
 
+void advance(dem::DemSystem& sys, std::int64_t steps, const StepHooks& hooks) {
+  while (steps > 0 && !stop_requested()) {
+    const std::int64_t n =
+        hooks.steps_until ? std::clamp<std::int64_t>(hooks.steps_until(sys, steps), 1, steps) : 1;
+    sys.run(n);
+    steps -= n;
+    if (hooks.after) hooks.after(sys);
+  }
+}
+
 void fill_cavity(dem::DemSystem& sys, const io::DemCase& c, std::mt19937_64& rng,
-                 const InsertHook& on_insert, const StepHook& after_step) {
+                 const InsertHook& on_insert, const StepHooks& hooks) {
   auto inserted = [&] { return static_cast<std::int64_t>(sys.particles().size()); };
   if (c.insertion.method == "file") {
     const std::size_t before = sys.particles().size();
@@ -63,23 +74,20 @@ void fill_cavity(dem::DemSystem& sys, const io::DemCase& c, std::mt19937_64& rng
     insert_batch(sys, c, rng, empty_batches);
     if (on_insert) on_insert(sys, before);
     if (inserted() == c.pebble_count) break;
-    for (std::int64_t k = 0; k < batch_steps && !stop_requested(); ++k) {
-      sys.step();
-      if (after_step) after_step(sys);
-    }
+    advance(sys, batch_steps, hooks);
     if (sys.time() > c.settle.max_time)
       fail("dem.settle.max_time = {} s reached while still inserting ({} of {} pebbles in)",
            c.settle.max_time, inserted(), c.pebble_count);
   }
 }
 
-std::int64_t settle_bed(dem::DemSystem& sys, const io::SettleConfig& s,
-                        const StepHook& after_step) {
+std::int64_t settle_bed(dem::DemSystem& sys, const io::SettleConfig& s, const StepHooks& hooks) {
   const auto max_steps = static_cast<std::int64_t>(std::ceil(s.max_time / sys.time_step()));
   const double n = static_cast<double>(std::max<std::size_t>(1, sys.particles().size()));
   while (!stop_requested() && sys.steps() < max_steps) {
-    sys.step();
-    if (after_step) after_step(sys);
+    advance(sys,
+            std::min(s.check_interval - sys.steps() % s.check_interval, max_steps - sys.steps()),
+            hooks);
     if (sys.steps() % s.check_interval == 0) {
       const double ke = sys.energy().kinetic() / n;
       if (!std::isfinite(ke))

@@ -10,8 +10,18 @@
 
 namespace pebsim::simulation {
 
-/// Called after every DEM step of a stage (writers, progress, coolant exchange, ...).
-using StepHook = std::function<void(dem::DemSystem&)>;
+/// What a stage does between its DEM steps (writers, progress, ...). The steps go in runs
+/// (DemSystem::run, which fuses each step's closing half kick with the next one's opening kick):
+/// `steps_until(sys, limit)` says how many steps may pass before `after` is due again (between
+/// 1 and limit; empty: every step), and `after` is called after each run.
+struct StepHooks {
+  std::function<std::int64_t(const dem::DemSystem&, std::int64_t limit)> steps_until;
+  std::function<void(dem::DemSystem&)> after;
+};
+
+/// Advances `steps` DEM steps in the runs `hooks` allow, calling hooks.after after each; returns
+/// early when a stop is requested (seen between runs: keep them short, e.g. <= 100 steps).
+void advance(dem::DemSystem& sys, std::int64_t steps, const StepHooks& hooks);
 /// Called for pebbles [from, size) right after they are inserted (e.g. to give them body forces).
 using InsertHook = std::function<void(dem::DemSystem&, std::size_t from)>;
 
@@ -26,12 +36,12 @@ std::size_t insert_batch(dem::DemSystem& sys, const io::DemCase& c, std::mt19937
 /// settle.max_time passes first. Returns early when a stop is requested between steps; throws
 /// pebsim::Interrupted when it comes inside a lattice or random insertion.
 void fill_cavity(dem::DemSystem& sys, const io::DemCase& c, std::mt19937_64& rng,
-                 const InsertHook& on_insert, const StepHook& after_step);
+                 const InsertHook& on_insert, const StepHooks& hooks);
 
 /// Steps until the mean kinetic energy per pebble is below settle.kinetic_energy_per_pebble
 /// (checked every check_interval steps) or settle.max_time is reached. Returns the step at which
 /// the bed settled, or -1.
-std::int64_t settle_bed(dem::DemSystem& sys, const io::SettleConfig& s, const StepHook& after_step);
+std::int64_t settle_bed(dem::DemSystem& sys, const io::SettleConfig& s, const StepHooks& hooks);
 
 /// Hydrostatic buoyancy of a still coolant on pebbles [from, size): -rho_f V_p g.
 void apply_buoyancy(dem::DemSystem& sys, double fluid_density, std::size_t from);

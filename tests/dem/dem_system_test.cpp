@@ -151,6 +151,41 @@ TEST(DemSystem, SameThreadCountGivesIdenticalRuns) {
   }
 }
 
+// The runs call DemSystem::run(n) (one fused kick per step) where they stepped one by one: the
+// same numbers, bit for bit, with an external force and a drag, on one and two threads.
+TEST(DemSystem, RunOfNStepsIsNSingleStepsBitForBit) {
+  const auto with_fluid = [](DemSystem sys) {
+    const std::size_t n = sys.particles().size();
+    std::vector<Vec3> lift(n, Vec3{0.0, 0.0, 1.0});  // a buoyancy: the fall slows
+    sys.set_external_forces(lift);
+    std::vector<double> k(n, 3.0);
+    std::vector<Vec3> u(n, Vec3{0.01, 0.0, 0.05});
+    sys.set_drag(k, u);
+    return sys;
+  };
+  const int saved = omp_get_max_threads();
+  for (int threads : {1, 2}) {
+    omp_set_num_threads(threads);
+    DemSystem a = with_fluid(falling_bed()), b = with_fluid(falling_bed());
+    a.run(2000);
+    for (int k = 0; k < 2000; ++k) b.step();
+    ASSERT_EQ(a.steps(), b.steps());
+    EXPECT_TRUE(same_bits(a.time(), b.time()));
+    int differing = 0;
+    for (std::size_t i = 0; i < a.particles().size(); ++i) {
+      const auto& pa = a.particles();
+      const auto& pb = b.particles();
+      differing += !same_bits(pa.position[i].x, pb.position[i].x);
+      differing += !same_bits(pa.position[i].z, pb.position[i].z);
+      differing += !same_bits(pa.velocity[i].y, pb.velocity[i].y);
+      differing += !same_bits(pa.angular_velocity[i].x, pb.angular_velocity[i].x);
+    }
+    EXPECT_EQ(differing, 0) << threads << " threads";
+    EXPECT_GT(a.contact_stats().pair_contacts, 100);  // the bed has landed: contacts count
+  }
+  omp_set_num_threads(saved);
+}
+
 TEST(DemSystem, NeighbourListIsValidAfterEveryStep) {
   // The drift bounds the displacements by the largest speed and checks them only near the skin:
   // after every step no pebble may be farther than skin / 2 from where the list was built.
