@@ -35,22 +35,28 @@ class OverlapGrid {
     head_[c] = static_cast<std::int64_t>(items_.size());
     items_.push_back({p, r});
   }
-  /// Whether a sphere at p (inside the box) of radius r overlaps one added.
+  /// Whether a sphere at p (inside the box) of radius r overlaps one added. Its own cell first:
+  /// in a bed, most candidates overlap a sphere there.
   bool overlaps(const Vec3& p, double r) const {
     const std::int64_t cx = index(p.x - lo_.x), cy = index(p.y - lo_.y), cz = index(p.z - lo_.z);
+    if (overlaps_in(cell(cx, cy, cz), p, r)) return true;
     for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0); z <= std::min(cz + 1, nz_ - 1); ++z)
       for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y)
         for (std::int64_t x = std::max<std::int64_t>(cx - 1, 0); x <= std::min(cx + 1, nx_ - 1);
              ++x)
-          for (std::int64_t k = head_[cell(x, y, z)]; k >= 0; k = next_[k]) {
-            const double reach = r + items_[k].second;
-            if (norm2(items_[k].first - p) < reach * reach) return true;
-          }
+          if ((x != cx || y != cy || z != cz) && overlaps_in(cell(x, y, z), p, r)) return true;
     return false;
   }
 
  private:
   static constexpr double max_cells = 4.0e6;
+  bool overlaps_in(std::size_t c, const Vec3& p, double r) const {
+    for (std::int64_t k = head_[c]; k >= 0; k = next_[k]) {
+      const double reach = r + items_[k].second;
+      if (norm2(items_[k].first - p) < reach * reach) return true;
+    }
+    return false;
+  }
   std::int64_t index(double offset) const {
     return static_cast<std::int64_t>(std::floor(offset / cell_));
   }

@@ -247,6 +247,8 @@ void put_coupling(nlohmann::json& j, const CouplingSummary& c) {
   j["max_pebble_temperature_k"] = c.max_interpolated_pebble_surface_temperature_k;  // alias
   j["dem_wall_time_s"] = c.dem_wall_time_s;
   j["exchange_wall_time_s"] = c.exchange_wall_time_s;
+  j["insertion_wall_time_s"] = c.insertion_wall_time_s;
+  j["output_wall_time_s"] = c.output_wall_time_s;
   j["restarted_from"] = c.restarted_from;
 }
 

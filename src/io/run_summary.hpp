@@ -108,7 +108,9 @@ struct CouplingSummary {
   double max_interpolated_pebble_surface_temperature_k = 0.0;
   double dem_wall_time_s = 0.0;
   double exchange_wall_time_s = 0.0;
-  std::string restarted_from;  ///< empty: not a restart
+  double insertion_wall_time_s = 0.0;  ///< random insertion batches (their exchanges apart)
+  double output_wall_time_s = 0.0;     ///< periodic outputs: logs, VTK frames, checkpoints
+  std::string restarted_from;          ///< empty: not a restart
 };
 
 /// Where a pebble maximum occurs.

@@ -240,7 +240,9 @@ class CoupledRun {
     Timer t;
     sys_.run(steps_to_next_event());
     dem_seconds_ += t.seconds();
+    Timer output;
     out_->maybe(sys_);
+    output_seconds_ += output.seconds();
     if (options_.progress && sys_.steps() % progress_interval == 0)
       progress.update(sys_.steps(), sys_.time(), sys_.energy().kinetic());
     if (!schedule_.exchange_due(sys_.steps())) return;
@@ -251,8 +253,11 @@ class CoupledRun {
         schedule_.after_exchange(snapshot(), st_.window, st_.calm_exchanges, &drift_) ==
             ExchangeSchedule::Verdict::completed;
     log_exchange();
-    if (schedule_.checkpoint_due(last_.index))
+    if (schedule_.checkpoint_due(last_.index)) {
+      Timer write;
       checkpoint_.write(folder_->path(), sys_, coupler_, st_);
+      output_seconds_ += write.seconds();
+    }
     if (converged) status_ = io::RunStatus::completed, converged_ = true;
   }
 
@@ -286,7 +291,9 @@ class CoupledRun {
 
   void insert() {
     activity_ = "insertion";
+    Timer t;
     insert_batch(sys_, c_, st_.rng, st_.empty_batches);
+    insertion_seconds_ += t.seconds();
     if (static_cast<std::int64_t>(sys_.particles().size()) >= c_.pebble_count)
       st_.phase = Phase::pack;
     st_.next_insert_step = sys_.steps() + batch_steps_;
@@ -334,8 +341,11 @@ class CoupledRun {
     exchange_seconds_ += t.seconds();
     check_drag_relaxation();
     if (c_.output.vtk_interval > 0.0 &&
-        sys_.time() - last_field_vtk_ >= c_.output.vtk_interval - 1e-12)
+        sys_.time() - last_field_vtk_ >= c_.output.vtk_interval - 1e-12) {
+      Timer write;
       write_field_frame();
+      output_seconds_ += write.seconds();
+    }
     activity_ = "dem_step";
   }
 
@@ -414,6 +424,8 @@ class CoupledRun {
           std::max(cj.max_interpolated_pebble_surface_temperature_k, t);
     cj.dem_wall_time_s = dem_seconds_;
     cj.exchange_wall_time_s = exchange_seconds_;
+    cj.insertion_wall_time_s = insertion_seconds_;
+    cj.output_wall_time_s = output_seconds_;
     cj.restarted_from = restart_dir_;
     summary_.coupling = cj;
     if (coupler_.has_fields()) {
@@ -474,7 +486,9 @@ class CoupledRun {
   const char* activity_ = "dem_step";  ///< where a stop request throws Interrupted (Signals)
   int field_frame_ = 0;
   double last_field_vtk_ = -1e300;
-  double dem_seconds_ = 0.0, exchange_seconds_ = 0.0;
+  // Wall time: DEM steps, exchanges, insertion batches, periodic outputs (log, VTK, checkpoints).
+  double dem_seconds_ = 0.0, exchange_seconds_ = 0.0, insertion_seconds_ = 0.0,
+         output_seconds_ = 0.0;
   double min_tau_ = std::numeric_limits<double>::infinity();  ///< drag relaxation time [s]
   bool warned_tau_ = false;
 };
