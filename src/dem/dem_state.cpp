@@ -224,6 +224,7 @@ void DemSystem::read_state(std::istream& is) {
   wall_force_ = walls.force;
   drag_coefficient_ = std::move(drag_k);
   drag_velocity_ = std::move(drag_u);
+  derive_drag();
   temperature_ = std::move(temperature);
   // The skin the run derived (dem.skin = 0: from its first pebbles) is part of its state.
   if (list.skin() > 0.0) settings_.skin = list.skin();

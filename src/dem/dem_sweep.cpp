@@ -398,22 +398,20 @@ double DemSystem::kick_pebbles(std::size_t first, std::size_t last) {
   const double *mass = P.mass.data(), *inv_mass = P.inv_mass.data();
   const double* inv_inertia = P.inv_inertia.data();
   const bool external = has_external_;
-  const bool drag = !drag_coefficient_.empty();
-  const double* drag_k = drag_coefficient_.data();
-  const Vec3* drag_u = drag_velocity_.data();
+  const bool drag = !drag_shrink_.empty();
+  const Vec3* push = drag_push_.data();
+  const double* shrink = drag_shrink_.data();
   double vmax2 = 0.0;
   int bad = 0;
   for (std::size_t i = first; i < last; ++i) {
     const Vec3 f = P.force[i], t = P.torque[i];
     const double cv = half * inv_mass[i * each], cw = half * inv_inertia[i * each];
     Vec3 v = P.velocity[i], w = P.angular_velocity[i];
-    const double kd = drag ? drag_k[i] : 0.0;
-    if (kd > 0.0) {
-      // The drag K (U - v) at the kicked velocity: v <- (v + cv (F + K U)) / (1 + cv K).
-      const Vec3 fu = f + drag_u[i] * kd;
-      const double shrink = 1.0 / (1.0 + cv * kd);
+    if (drag) {  // derive_drag: the drag K (U - v) at the kicked velocity
+      const Vec3 fu = f + push[i];
+      const double s = shrink[i];
       for (int k = 0; k < half_kicks; ++k) {
-        v = (v + fu * cv) * shrink;
+        v = (v + fu * cv) * s;
         w += t * cw;
       }
     } else {

@@ -148,6 +148,7 @@ void DemSystem::add(const ParticleSet& more) {
   if (!drag_coefficient_.empty()) {  // no drag on the new pebbles until the next set_drag
     drag_coefficient_.resize(particles_.size(), 0.0);
     drag_velocity_.resize(particles_.size(), Vec3{});
+    derive_drag();
   }
   configure();
   if (!forces_valid_ || before == 0) {
@@ -173,6 +174,21 @@ void DemSystem::set_drag(std::vector<double> coefficient, std::vector<Vec3> velo
     if (!(k >= 0.0)) throw std::logic_error("DemSystem::set_drag: K must be >= 0");
   drag_coefficient_ = std::move(coefficient);
   drag_velocity_ = std::move(velocity);
+  derive_drag();
+}
+
+void DemSystem::derive_drag() {
+  const std::size_t n = drag_coefficient_.size();
+  drag_push_.resize(n);
+  drag_shrink_.resize(n);
+  const double half = 0.5 * settings_.time_step;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double kd = drag_coefficient_[i];
+    // The kicked velocity with the drag K (U - v) at it: v <- (v + cv (F + K U)) / (1 + cv K),
+    // cv = dt / (2 m); K = 0 gives v + cv F, bit for bit (F is never -0: it starts at m g).
+    drag_push_[i] = drag_velocity_[i] * kd;
+    drag_shrink_[i] = 1.0 / (1.0 + half * particles_.inv_mass[i] * kd);
+  }
 }
 
 void DemSystem::set_temperatures(const std::vector<double>& temperature) {
@@ -292,6 +308,7 @@ bool DemSystem::update_neighbors(int moved) {
         k[q] = drag_coefficient_[order[q]], u[q] = drag_velocity_[order[q]];
       drag_coefficient_.swap(k);
       drag_velocity_.swap(u);
+      derive_drag();
     }
     if (!temperature_.empty()) {
       std::vector<double> t(order.size());

@@ -274,6 +274,8 @@ class DemSystem {
   /// True when all pebbles have the same radius and mass.
   bool all_alike() const;
   void find_wall_candidates();
+  /// drag_push_ and drag_shrink_ from the drag arrays and the masses (after any change of them).
+  void derive_drag();
   /// Derives the time step, skin and Rayleigh step; fails on unstable dt or pebbles outside.
   void configure();
   /// The Rayleigh step of the smallest radius and largest density with the stiffest-shear
@@ -312,6 +314,10 @@ class DemSystem {
   Vec3 wall_force_;
   std::vector<double> drag_coefficient_;  // K_i of set_drag (empty: none), per pebble
   std::vector<Vec3> drag_velocity_;       // U_i of set_drag
+  // Derived from them (derive_drag): K_i U_i and 1 / (1 + dt/2 K_i / m_i), so that the kick
+  // neither multiplies nor divides for the drag (the same numbers as computing them in it).
+  std::vector<Vec3> drag_push_;
+  std::vector<double> drag_shrink_;
   double time_ = 0.0;
   std::int64_t steps_ = 0;
   bool forces_valid_ = false;
