@@ -111,7 +111,7 @@ void DemSystem::find_foreign_ends(int threads) {
 int DemSystem::prepare_sweep(int moved) {
   if (update_neighbors(moved) || !forces_valid_) alike_ = all_alike();
   const std::size_t n = particles_.size();
-  const int threads = n >= parallel_threshold ? omp_get_max_threads() : 1;
+  const int threads = team_size(n);
   if (foreign_key_ !=
       std::array<std::int64_t, 3>{list_.builds(), threads, static_cast<std::int64_t>(n)})
     find_foreign_ends(threads);
@@ -438,7 +438,7 @@ double DemSystem::kick_pebbles(std::size_t first, std::size_t last) {
 template <int half_kicks, bool drift>
 double DemSystem::kick() {
   const std::size_t n = particles_.size();
-  const int threads = n >= parallel_threshold ? omp_get_max_threads() : 1;
+  const int threads = team_size(n);
   double vmax2 = 0.0;
 #pragma omp parallel num_threads(threads) reduction(max : vmax2)
   {

@@ -13,6 +13,12 @@
 
 namespace pebsim::dem {
 
+int team_size(std::size_t n) {
+  if (n < parallel_threshold) return 1;
+  if (omp_get_dynamic()) omp_set_dynamic(0);
+  return std::max(1, std::min(omp_get_max_threads(), omp_get_thread_limit()));
+}
+
 double NeighborList::max_displacement2(const std::vector<Vec3>& position) const {
   constexpr double unknown = std::numeric_limits<double>::infinity();
   if (reference_.size() != position.size()) return unknown;
@@ -76,7 +82,7 @@ void NeighborList::fill(const std::vector<Vec3>& position, const std::vector<dou
   const double r_max = n ? *std::max_element(radius.begin(), radius.end()) : 0.0;
   bin(position, 2.0 * r_max + skin_);
   offsets_.assign(n + 1, 0);
-  const int threads = n >= parallel_threshold ? omp_get_max_threads() : 1;
+  const int threads = team_size(n);
   // One pass over the stencil: each thread collects the partners of its contiguous pebbles (in
   // pebble order), then copies them into place.
   std::vector<std::vector<std::uint32_t>> found(threads);

@@ -19,6 +19,12 @@ namespace pebsim::dem {
 /// more than they save (and oversubscribed machines stall on them).
 inline constexpr std::size_t parallel_threshold = 2000;
 
+/// The team of the engine's parallel regions for n pebbles: 1 below parallel_threshold, else all
+/// the threads OpenMP allows (omp_get_max_threads, at most OMP_THREAD_LIMIT). Switches OpenMP's
+/// dynamic adjustment off, so that every region gets exactly that team: the sweep gives each
+/// thread its own block of pebbles, and OMP_DYNAMIC=true would shrink teams by the load average.
+int team_size(std::size_t n);
+
 class NeighborList {
  public:
   /// `box_min`/`box_max`: region binned into cells (positions outside are clamped to edge cells).

@@ -186,6 +186,25 @@ TEST(DemSystem, RunOfNStepsIsNSingleStepsBitForBit) {
   omp_set_num_threads(saved);
 }
 
+TEST(DemSystem, OpenMPsDynamicTeamsChangeNoNumber) {
+  // With OMP_DYNAMIC=true libgomp sizes teams by the load average; the sweep gives each of its
+  // threads one block of pebbles, so a smaller team would skip pebbles. The engine switches the
+  // adjustment off (team_size): the same numbers as without it.
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(2);
+  DemSystem a = falling_bed(), b = falling_bed();
+  a.run(300);
+  omp_set_dynamic(1);
+  b.run(300);
+  EXPECT_FALSE(omp_get_dynamic());
+  omp_set_dynamic(0);
+  omp_set_num_threads(saved);
+  int differing = 0;
+  for (std::size_t i = 0; i < a.particles().size(); ++i)
+    differing += !same_bits(a.particles().position[i].z, b.particles().position[i].z);
+  EXPECT_EQ(differing, 0);
+}
+
 TEST(DemSystem, NeighbourListIsValidAfterEveryStep) {
   // The drift bounds the displacements by the largest speed and checks them only near the skin:
   // after every step no pebble may be farther than skin / 2 from where the list was built.
