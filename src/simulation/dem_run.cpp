@@ -79,6 +79,20 @@ void write_early_summary(io::RunSummary& summary, const dem::DemSystem& sys, con
   io::write_summary(folder.file("summary.json"), summary);
 }
 
+/// Between the stages' runs of steps: the log and VTK frames when due, progress every 100 steps.
+StepHooks output_hooks(DemOutputs& out, Progress& progress, bool show_progress) {
+  StepHooks hooks;
+  hooks.steps_until = [&out](const dem::DemSystem& s, std::int64_t limit) {
+    return out.steps_until_due(s, std::min(limit, 100 - s.steps() % 100));
+  };
+  hooks.after = [&out, &progress, show_progress](dem::DemSystem& s) {
+    out.maybe(s);
+    if (show_progress && s.steps() % 100 == 0)
+      progress.update(s.steps(), s.time(), s.energy().kinetic());
+  };
+  return hooks;
+}
+
 }  // namespace
 
 io::RunSummary run_dem_case(const io::DemCase& c, const RunOptions& options) {
@@ -102,15 +116,7 @@ io::RunSummary run_dem_case(const io::DemCase& c, const RunOptions& options) {
   std::string phase = "fill";
   const auto max_steps = static_cast<std::int64_t>(std::ceil(c.settle.max_time / c.dem.time_step));
   Progress progress(c.name, max_steps);
-  StepHooks hooks;
-  hooks.steps_until = [&](const dem::DemSystem& s, std::int64_t limit) {
-    return out.steps_until_due(s, std::min(limit, 100 - s.steps() % 100));
-  };
-  hooks.after = [&](dem::DemSystem& s) {
-    out.maybe(s);
-    if (options.progress && s.steps() % 100 == 0)
-      progress.update(s.steps(), s.time(), s.energy().kinetic());
-  };
+  const StepHooks hooks = output_hooks(out, progress, options.progress);
   const InsertHook on_insert = [&](dem::DemSystem& s, std::size_t from) {
     if (c.buoyancy.enabled) apply_buoyancy(s, c.buoyancy.fluid_density, from);
   };
