@@ -470,7 +470,6 @@ class CoupledRun {
   coupling::Coupler coupler_;
   std::unique_ptr<FuelTemperatures> fuel_;  ///< [fuel] enabled: the profiles inside the pebbles
   RunState st_;
-  static constexpr std::int64_t progress_interval = 100;  // steps between progress lines
   std::int64_t batch_steps_ = 1, max_steps_ = 0;
   std::unique_ptr<io::OutputFolder> folder_;
   std::unique_ptr<DemOutputs> out_;

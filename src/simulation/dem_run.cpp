@@ -46,9 +46,9 @@ void report_settling(const dem::DemSystem& sys, const io::SettleConfig& settle,
 /// The timed dense phase on the settled bed (the benchmark of SPEC section 7).
 io::DensePhaseSummary timed_dense_phase(dem::DemSystem& sys, std::int64_t steps, int threads) {
   Timer t;
-  StepHooks runs;  // runs of up to 100 steps: a stop is seen within them
+  StepHooks runs;  // runs of up to progress_interval steps: a stop is seen within them
   runs.steps_until = [](const dem::DemSystem&, std::int64_t limit) {
-    return std::min<std::int64_t>(limit, 100);
+    return std::min(limit, progress_interval);
   };
   const std::int64_t first = sys.steps();
   advance(sys, steps, runs);
@@ -83,11 +83,12 @@ void write_early_summary(io::RunSummary& summary, const dem::DemSystem& sys, con
 StepHooks output_hooks(DemOutputs& out, Progress& progress, bool show_progress) {
   StepHooks hooks;
   hooks.steps_until = [&out](const dem::DemSystem& s, std::int64_t limit) {
-    return out.steps_until_due(s, std::min(limit, 100 - s.steps() % 100));
+    return out.steps_until_due(s,
+                               std::min(limit, progress_interval - s.steps() % progress_interval));
   };
   hooks.after = [&out, &progress, show_progress](dem::DemSystem& s) {
     out.maybe(s);
-    if (show_progress && s.steps() % 100 == 0)
+    if (show_progress && s.steps() % progress_interval == 0)
       progress.update(s.steps(), s.time(), s.energy().kinetic());
   };
   return hooks;

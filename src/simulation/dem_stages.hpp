@@ -10,6 +10,9 @@
 
 namespace pebsim::simulation {
 
+/// Steps between progress lines of a run, and the longest run of steps between stop checks.
+inline constexpr std::int64_t progress_interval = 100;
+
 /// What a stage does between its DEM steps (writers, progress, ...). The steps go in runs
 /// (DemSystem::run, which fuses each step's closing half kick with the next one's opening kick):
 /// `steps_until(sys, limit)` says how many steps may pass before `after` is due again (between
