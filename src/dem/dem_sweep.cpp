@@ -187,6 +187,8 @@ DemSystem::SweepThread DemSystem::begin_thread(int threads, bool initialised) {
   s.deferred_end = s.tid > 0 ? s.first + 8 : s.first;
   for (int q = 0; q < s.tid; ++q) s.deferred_end = std::max(s.deferred_end, foreign_end_[q]);
   s.deferred_end = std::min(s.deferred_end, s.last);
+  s.kicked = s.first;
+  kick_input(s.kick);
   if (!initialised)  // nobody else adds into this thread's pebbles in place
     for (std::size_t i = s.first; i < s.last; ++i) {
       s.f[i] = settings_.gravity * particles_.mass[i] + particles_.external_force[i];
@@ -196,12 +198,19 @@ DemSystem::SweepThread DemSystem::begin_thread(int threads, bool initialised) {
 }
 
 template <int half_kicks, bool drift>
-void DemSystem::kick_block(SweepThread& s, std::size_t i0, std::size_t i1) {
-  // Pebbles [i0, i1) after their pairs and walls: no later contribution of this step reaches
-  // them (a pair (i, j) is listed under i < j), so they are kicked (and drifted) now, while their
-  // data is in the cache.
-  if constexpr (half_kicks > 0)
-    s.vmax2 = std::max(s.vmax2, kick_pebbles<half_kicks, drift>(std::max(i0, s.deferred_end), i1));
+void DemSystem::kick_block(SweepThread& s, std::size_t i1) {
+  // Pebbles before i1 after their pairs and walls: no later contribution of this step reaches
+  // them (a pair (i, j) is listed under i < j), and no later block reads them, so they are
+  // kicked (and drifted) now, while their data is in the cache. In runs of eight pebbles (whole
+  // vectors on every target); the others wait for the next block.
+  if constexpr (half_kicks > 0) {
+    const std::size_t from = std::max(s.kicked, s.deferred_end);
+    const std::size_t to = i1 >= s.last ? s.last : from + (std::max(i1, from) - from) / 8 * 8;
+    if (to <= from) return;
+    const KickInput* vector = s.kick.target == SimdTarget::scalar ? nullptr : &s.kick;
+    s.vmax2 = std::max(s.vmax2, kick_pebbles<half_kicks, drift>(from, to, vector));
+    s.kicked = to;
+  }
 }
 
 void DemSystem::add_walls(SweepThread& s, std::size_t i0, std::size_t i1, const WallInput* walls) {
@@ -257,7 +266,7 @@ void DemSystem::vector_sweep(SweepThread& s, const PairInput& pairs, const WallI
     evaluate_pair_block(block_input, i0, i1, block);
     accumulate_pairs(block, pairs.uniform, s.f, s.t, s.last, s.fb, s.tb, pairs.history);
     add_walls(s, i0, i1, &walls);
-    kick_block<half_kicks, drift>(s, i0, i1);
+    kick_block<half_kicks, drift>(s, i1);
     i0 = i1;
   }
 }
@@ -330,7 +339,7 @@ void DemSystem::scalar_sweep(SweepThread& s) {
     else
       scalar_pairs<false, false>(s, i0, i1);
     add_walls(s, i0, i1, nullptr);
-    kick_block<half_kicks, drift>(s, i0, i1);
+    kick_block<half_kicks, drift>(s, i1);
   }
 }
 
@@ -364,14 +373,19 @@ double DemSystem::sweep(int moved, bool initialised) {
       vector_sweep<half_kicks, drift>(s, pairs, walls);
     else
       scalar_sweep<half_kicks, drift>(s);
+    kick_block<half_kicks, drift>(
+        s, s.last);  // any left: a pebble with too many partners ends no block
     wall_force_buffer_[s.tid] = s.wall_sum;
     if (threads > 1) {
       // The deferred pebbles: add what earlier threads contributed, in thread order
       // (deterministic for a fixed thread count); then kick them.
 #pragma omp barrier
       add_deferred(s);
-      if constexpr (half_kicks > 0)
-        s.vmax2 = std::max(s.vmax2, kick_pebbles<half_kicks, drift>(s.first, s.deferred_end));
+      if constexpr (half_kicks > 0) {
+        const KickInput* vector = s.kick.target == SimdTarget::scalar ? nullptr : &s.kick;
+        s.vmax2 =
+            std::max(s.vmax2, kick_pebbles<half_kicks, drift>(s.first, s.deferred_end, vector));
+      }
     }
     vmax2 = std::max(vmax2, s.vmax2);
     too_many_partners = too_many_partners || s.too_many_partners;
@@ -388,8 +402,38 @@ double DemSystem::sweep(int moved, bool initialised) {
   return vmax2;
 }
 
+bool DemSystem::kick_input(KickInput& in) {
+  in.target = resolve_simd_target(settings_.simd);
+  if (in.target == SimdTarget::scalar) return false;
+  auto& P = particles_;
+  in.position = P.position.data();
+  in.velocity = P.velocity.data();
+  in.angular_velocity = P.angular_velocity.data();
+  in.force = P.force.data();
+  in.torque = P.torque.data();
+  in.external_force = has_external_ ? P.external_force.data() : nullptr;
+  const bool drag = !drag_shrink_.empty();
+  in.drag_push = drag ? drag_push_.data() : nullptr;
+  in.drag_shrink = drag ? drag_shrink_.data() : nullptr;
+  in.mass = P.mass.data();
+  in.inv_mass = P.inv_mass.data();
+  in.inv_inertia = P.inv_inertia.data();
+  in.alike = alike_;
+  in.gravity = settings_.gravity;
+  in.dt = settings_.time_step;
+  return true;
+}
+
 template <int half_kicks, bool drift>
-double DemSystem::kick_pebbles(std::size_t first, std::size_t last) {
+double DemSystem::kick_pebbles(std::size_t first, std::size_t last, const KickInput* vector) {
+  if (!vector || last <= first) return kick_scalar<half_kicks, drift>(first, last);
+  const KickResult r = kick_vectors(*vector, half_kicks, drift, first, last);
+  const double rest = kick_scalar<half_kicks, drift>(r.end, last);
+  return r.nan ? std::numeric_limits<double>::infinity() : std::max(r.vmax2, rest);
+}
+
+template <int half_kicks, bool drift>
+double DemSystem::kick_scalar(std::size_t first, std::size_t last) {
   const double dt = settings_.time_step, half = 0.5 * dt;
   auto& P = particles_;
   const Vec3 g = settings_.gravity;
@@ -443,7 +487,9 @@ double DemSystem::kick() {
 #pragma omp parallel num_threads(threads) reduction(max : vmax2)
   {
     const auto [first, last] = static_block(n, threads, omp_get_thread_num());
-    vmax2 = std::max(vmax2, kick_pebbles<half_kicks, drift>(first, last));
+    KickInput in;
+    vmax2 = std::max(vmax2,
+                     kick_pebbles<half_kicks, drift>(first, last, kick_input(in) ? &in : nullptr));
   }
   return vmax2;
 }

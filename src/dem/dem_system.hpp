@@ -216,6 +216,8 @@ class DemSystem {
     Vec3 *fb = nullptr, *tb = nullptr;  ///< its buffer for later threads' pebbles (last: none)
     Vec3 wall_sum;                      ///< force of the walls on its pebbles
     double vmax2 = 0.0;                 ///< largest v^2 of its kicks
+    std::size_t kicked = 0;             ///< its pebbles before this one are kicked
+    KickInput kick;                     ///< for the vector kick (target scalar: none)
     bool too_many_partners = false;
   };
 
@@ -244,16 +246,26 @@ class DemSystem {
   /// The wall contacts of pebbles [i0, i1): found, evaluated (`walls`: by the vector kernel,
   /// null: by the reference contact), added.
   void add_walls(SweepThread& s, std::size_t i0, std::size_t i1, const WallInput* walls);
-  /// Kicks pebbles [i0, i1) but the deferred ones (as kick_pebbles), keeping the largest v^2.
+  /// Kicks the thread's pebbles up to i1 not kicked yet but the deferred ones (as kick_pebbles),
+  /// in whole runs of eight pebbles but at the end of its pebbles, keeping the largest v^2.
   template <int half_kicks, bool drift>
-  void kick_block(SweepThread& s, std::size_t i0, std::size_t i1);
+  void kick_block(SweepThread& s, std::size_t i1);
   /// Adds to the thread's deferred pebbles what earlier threads buffered for them, in thread
   /// order, and clears those buffers.
   void add_deferred(const SweepThread& s);
   /// `half_kicks` half kicks of the velocities of pebbles [first, last), then with `drift` the
-  /// drift and the body forces; returns the largest v^2 of the drift (infinite on NaN).
+  /// drift and the body forces; returns the largest v^2 of the drift (infinite on NaN). With
+  /// `vector` (kick_input) whole vectors of pebbles by kick_vectors, the rest by kick_scalar:
+  /// the same numbers.
   template <int half_kicks, bool drift>
-  double kick_pebbles(std::size_t first, std::size_t last);
+  double kick_pebbles(std::size_t first, std::size_t last, const KickInput* vector);
+  /// The scalar loop of kick_pebbles.
+  template <int half_kicks, bool drift>
+  double kick_scalar(std::size_t first, std::size_t last);
+  /// Fills `in` with what kick_vectors reads, on the kick's target (resolve_simd_target of
+  /// [dem] simd, whatever the contact law: the kick has no law); false, with only the target
+  /// set, where that is scalar.
+  bool kick_input(KickInput& in);
   /// kick_pebbles over all pebbles.
   template <int half_kicks, bool drift>
   double kick();

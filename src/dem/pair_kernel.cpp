@@ -1,9 +1,10 @@
-// The vector pair and wall kernels, one source for every target (Google Highway): foreach_target
-// compiles this file once per target into its own namespace, and the tables at the end pick one
-// at run time. The arithmetic repeats the reference contact (dem/contact.hpp) operation for
-// operation; the file is compiled with -ffp-contract=off, so no target fuses a multiply-add.
-// Not compiled: SSSE3 (SSE4 covers the CPUs), AVX3_DL (the same double code as AVX-512), and
-// SVE (its sizeless vectors cannot be members of the 3-vector struct this kernel is written in).
+// The vector pair, wall and kick kernels, one source for every target (Google Highway):
+// foreach_target compiles this file once per target into its own namespace, and the tables at the
+// end pick one at run time. The arithmetic repeats the reference contact (dem/contact.hpp)
+// operation for operation; the file is compiled with -ffp-contract=off, so no target fuses a
+// multiply-add. Not compiled: SSSE3 (SSE4 covers the CPUs), AVX3_DL (the same double code as
+// AVX-512), and SVE (its sizeless vectors cannot be members of the 3-vector struct this kernel is
+// written in).
 #ifndef HWY_DISABLED_TARGETS
 #define HWY_DISABLED_TARGETS \
   (HWY_SSSE3 | HWY_AVX3_DL | HWY_SVE | HWY_SVE2 | HWY_SVE_256 | HWY_SVE2_128)
@@ -310,6 +311,82 @@ void AccumulateKernel(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t, st
   }
 }
 
+// One vector of pebbles at a time: their Vec3s are three vectors of interleaved x y z.
+template <int HalfKicks, bool Drift, bool Drag, bool Alike>
+KickResult KickLoop(const KickInput& in, std::size_t first, std::size_t last) {
+  const D d;
+  const std::size_t lanes = hn::Lanes(d);
+  const double half = 0.5 * in.dt;
+  const V dt = hn::Set(d, in.dt), vhalf = hn::Set(d, half);
+  const V cv_alike = hn::Set(d, half * in.inv_mass[0]);
+  const V cw_alike = hn::Set(d, half * in.inv_inertia[0]);
+  const V m_alike = hn::Set(d, in.mass[0]);
+  const V gx = hn::Set(d, in.gravity.x), gy = hn::Set(d, in.gravity.y);
+  const V gz = hn::Set(d, in.gravity.z);
+  V vmax2 = hn::Zero(d);
+  auto nan = hn::FirstN(d, 0);
+  auto load3 = [&](const Vec3* p, std::size_t i) {
+    V3 a;
+    hn::LoadInterleaved3(d, &p[i].x, a.x, a.y, a.z);
+    return a;
+  };
+  auto store3 = [&](const V3& a, Vec3* p, std::size_t i) {
+    hn::StoreInterleaved3(a.x, a.y, a.z, d, &p[i].x);
+  };
+  std::size_t i = first;
+  for (; i + lanes <= last; i += lanes) {
+    const V3 f = load3(in.force, i), t = load3(in.torque, i);
+    const V cv = Alike ? cv_alike : hn::Mul(vhalf, hn::LoadU(d, in.inv_mass + i));
+    const V cw = Alike ? cw_alike : hn::Mul(vhalf, hn::LoadU(d, in.inv_inertia + i));
+    V3 v = load3(in.velocity, i), w = load3(in.angular_velocity, i);
+    if constexpr (Drag) {  // v = (v + (f + K U) cv) s
+      const V3 fu = Add3(f, load3(in.drag_push, i));
+      const V s = hn::LoadU(d, in.drag_shrink + i);
+      for (int k = 0; k < HalfKicks; ++k) {
+        v = Scale(Add3(v, Scale(fu, cv)), s);
+        w = Add3(w, Scale(t, cw));
+      }
+    } else {
+      for (int k = 0; k < HalfKicks; ++k) {
+        v = Add3(v, Scale(f, cv));
+        w = Add3(w, Scale(t, cw));
+      }
+    }
+    store3(v, in.velocity, i);
+    store3(w, in.angular_velocity, i);
+    if constexpr (Drift) {
+      store3(Add3(load3(in.position, i), Scale(v, dt)), in.position, i);
+      const V v2 = Dot(v, v);
+      vmax2 = hn::Max(vmax2, v2);
+      nan = hn::Or(nan, hn::IsNaN(v2));
+      const V m = Alike ? m_alike : hn::LoadU(d, in.mass + i);
+      V3 weight{hn::Mul(gx, m), hn::Mul(gy, m), hn::Mul(gz, m)};
+      if (in.external_force) weight = Add3(weight, load3(in.external_force, i));
+      store3(weight, in.force, i);
+      const V zero = hn::Zero(d);
+      store3({zero, zero, zero}, in.torque, i);
+    }
+  }
+  return {i, hn::GetLane(hn::MaxOfLanes(d, vmax2)), !hn::AllFalse(d, nan)};
+}
+
+template <int HalfKicks, bool Drift>
+KickResult KickFor(const KickInput& in, std::size_t first, std::size_t last) {
+  const bool drag = in.drag_shrink != nullptr;
+  if (drag && in.alike) return KickLoop<HalfKicks, Drift, true, true>(in, first, last);
+  if (drag) return KickLoop<HalfKicks, Drift, true, false>(in, first, last);
+  if (in.alike) return KickLoop<HalfKicks, Drift, false, true>(in, first, last);
+  return KickLoop<HalfKicks, Drift, false, false>(in, first, last);
+}
+
+KickResult KickKernel(const KickInput& in, int half_kicks, bool drift, std::size_t first,
+                      std::size_t last) {
+  if (half_kicks == 2 && drift) return KickFor<2, true>(in, first, last);
+  if (half_kicks == 1 && drift) return KickFor<1, true>(in, first, last);
+  if (half_kicks == 1) return KickFor<1, false>(in, first, last);
+  return KickFor<2, false>(in, first, last);
+}
+
 std::int64_t CompiledTarget() {
   return HWY_TARGET;
 }
@@ -324,6 +401,7 @@ namespace pebsim::dem {
 HWY_EXPORT(PairBlockKernel);
 HWY_EXPORT(WallBlockKernel);
 HWY_EXPORT(AccumulateKernel);
+HWY_EXPORT(KickKernel);
 HWY_EXPORT(CompiledTarget);
 
 namespace {
@@ -331,6 +409,7 @@ namespace {
 using PairFn = decltype(&HWY_STATIC_DISPATCH(PairBlockKernel));
 using WallFn = decltype(&HWY_STATIC_DISPATCH(WallBlockKernel));
 using AccumulateFn = decltype(&HWY_STATIC_DISPATCH(AccumulateKernel));
+using KickFn = decltype(&HWY_STATIC_DISPATCH(KickKernel));
 
 struct Kernels {
   SimdTarget target;
@@ -338,6 +417,7 @@ struct Kernels {
   PairFn pair;
   WallFn wall;
   AccumulateFn accumulate;
+  KickFn kick;
 };
 
 // Best first, as they stand in SimdTarget.
@@ -373,7 +453,7 @@ const std::vector<Kernels>& kernels() {
         continue;
       found.push_back({s, t, HWY_DISPATCH_TABLE(PairBlockKernel)[e],
                        HWY_DISPATCH_TABLE(WallBlockKernel)[e],
-                       HWY_DISPATCH_TABLE(AccumulateKernel)[e]});
+                       HWY_DISPATCH_TABLE(AccumulateKernel)[e], HWY_DISPATCH_TABLE(KickKernel)[e]});
     }
     std::vector<Kernels> ordered;
     for (SimdTarget s : vector_order)
@@ -414,6 +494,11 @@ void evaluate_wall_block(const WallInput& in, WallBlock& out) {
 void accumulate_pairs(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t, std::size_t own_end,
                       Vec3* fb, Vec3* tb, Vec3* history) {
   kernels_for(pairs.target).accumulate(pairs, uniform, f, t, own_end, fb, tb, history);
+}
+
+KickResult kick_vectors(const KickInput& in, int half_kicks, bool drift, std::size_t first,
+                        std::size_t last) {
+  return kernels_for(in.target).kick(in, half_kicks, drift, first, last);
 }
 
 }  // namespace pebsim::dem

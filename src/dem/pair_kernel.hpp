@@ -134,6 +134,41 @@ struct WallInput {
   SimdTarget target = SimdTarget::automatic;  ///< as PairInput::target
 };
 
+/// What the vector kick reads and writes: DemSystem::kick_pebbles's half kicks, drift and reset
+/// of the body forces, eight (or N) pebbles at a time, with its operations in its order.
+struct KickInput {
+  Vec3* position = nullptr;
+  Vec3* velocity = nullptr;
+  Vec3* angular_velocity = nullptr;
+  Vec3* force = nullptr;
+  Vec3* torque = nullptr;
+  const Vec3* external_force = nullptr;  ///< added to the weight by the drift; null: none
+  /// The drag (DemSystem::derive_drag): K U per pebble and 1 / (1 + dt/2 K/m); null: no drag.
+  const Vec3* drag_push = nullptr;
+  const double* drag_shrink = nullptr;
+  const double* mass = nullptr;
+  const double* inv_mass = nullptr;
+  const double* inv_inertia = nullptr;
+  bool alike = false;  ///< one mass and inertia for all pebbles: element 0 of the arrays
+  Vec3 gravity;
+  double dt = 0.0;
+  SimdTarget target = SimdTarget::automatic;  ///< as PairInput::target
+};
+
+/// What kick_vectors did: pebbles [first, end) kicked (whole vectors; the caller kicks the rest),
+/// their largest v^2 after the drift, and whether a v^2 was NaN.
+struct KickResult {
+  std::size_t end = 0;
+  double vmax2 = 0.0;
+  bool nan = false;
+};
+
+/// `half_kicks` (1 or 2) half kicks of pebbles [first, last), then with `drift` the drift, the
+/// largest v^2 and the forces reset to the weight (plus the external force) and the torques to
+/// zero, for whole vectors of pebbles from `first`: bit for bit DemSystem::kick_pebbles.
+KickResult kick_vectors(const KickInput& in, int half_kicks, bool drift, std::size_t first,
+                        std::size_t last);
+
 /// Evaluates the listed pairs of pebbles [first_pebble, last_pebble) (at most
 /// PairBlock::capacity pairs) into `out` (accumulate_pairs then adds the results and stores the
 /// histories), on the target `in.target` (`automatic`: the best one).

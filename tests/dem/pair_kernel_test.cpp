@@ -2,7 +2,8 @@
 // the reference contact (dem/contact.hpp): contact by contact, pairs and walls, for every option
 // of dem/contact_law.hpp; and whole trajectories against the scalar loop, bit for bit (the kernel
 // repeats the scalar arithmetic operation for operation), for alike and polydisperse pebbles, on
-// 1 and 2 threads, with collisions, sliding, wall contacts and list rebuilds.
+// 1 and 2 threads, with collisions, sliding, wall contacts and list rebuilds; and the vector kick
+// against the reference kick, and over a run with the drag and external forces.
 #include "dem/pair_kernel.hpp"
 
 #include <gtest/gtest.h>
@@ -442,4 +443,140 @@ TEST(PairKernel, ATargetThisCpuDoesNotRunIsAnErrorListingTheOnesItRuns) {
 #if defined(__x86_64__)
   EXPECT_FALSE(simd_target_runs(SimdTarget::neon));  // at least one target is refused here
 #endif
+}
+
+namespace {
+
+// The kick of DemSystem's scalar loop, written out here as the test's reference: `half_kicks`
+// half kicks (with the implicit drag), then with `drift` the drift and the body forces.
+struct KickArrays {
+  std::vector<Vec3> x, v, w, f, t, ext, push;
+  std::vector<double> shrink, m, inv_m, inv_i;
+};
+
+KickArrays random_kick_arrays(std::size_t n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), pos(0.5, 2.0);
+  auto vec = [&](double s) { return Vec3{s * u(rng), s * u(rng), s * u(rng)}; };
+  KickArrays a;
+  for (std::size_t i = 0; i < n; ++i) {
+    a.x.push_back(vec(1.0)), a.v.push_back(vec(0.5)), a.w.push_back(vec(10.0));
+    a.f.push_back(vec(20.0)), a.t.push_back(vec(0.3)), a.ext.push_back(vec(2.0));
+    a.push.push_back(vec(1.0));
+    a.shrink.push_back(1.0 / (1.0 + 1e-3 * pos(rng)));
+    a.m.push_back(0.2 * pos(rng));
+    a.inv_m.push_back(1.0 / a.m.back());
+    a.inv_i.push_back(1.0 / (0.4 * a.m.back() * 9e-4));
+  }
+  return a;
+}
+
+void reference_kick(KickArrays& a, const KickInput& in, int half_kicks, bool drift,
+                    std::size_t first, std::size_t last) {
+  const double half = 0.5 * in.dt;
+  for (std::size_t i = first; i < last; ++i) {
+    const std::size_t e = in.alike ? 0 : i;
+    const double cv = half * a.inv_m[e], cw = half * a.inv_i[e];
+    for (int k = 0; k < half_kicks; ++k) {
+      if (in.drag_shrink)
+        a.v[i] = (a.v[i] + (a.f[i] + a.push[i]) * cv) * a.shrink[i];
+      else
+        a.v[i] += a.f[i] * cv;
+      a.w[i] += a.t[i] * cw;
+    }
+    if (!drift) continue;
+    a.x[i] += a.v[i] * in.dt;
+    a.f[i] = in.gravity * a.m[e] + (in.external_force ? a.ext[i] : Vec3{});
+    a.t[i] = Vec3{};
+  }
+}
+
+KickInput kick_input_of(KickArrays& a, SimdTarget target, bool alike, bool drag, bool external) {
+  KickInput in;
+  in.position = a.x.data(), in.velocity = a.v.data(), in.angular_velocity = a.w.data();
+  in.force = a.f.data(), in.torque = a.t.data();
+  in.external_force = external ? a.ext.data() : nullptr;
+  in.drag_push = drag ? a.push.data() : nullptr;
+  in.drag_shrink = drag ? a.shrink.data() : nullptr;
+  in.mass = a.m.data(), in.inv_mass = a.inv_m.data(), in.inv_inertia = a.inv_i.data();
+  in.alike = alike;
+  in.gravity = {0.0, 0.0, -9.81};
+  in.dt = 6.25e-5;
+  in.target = target;
+  return in;
+}
+
+}  // namespace
+
+TEST(PairKernel, VectorKickMatchesTheReferenceKickOnEveryTarget) {
+  // 37 pebbles from pebble 3: whole vectors up to the last one that fits, nothing past it.
+  constexpr std::size_t n = 37, first = 3;
+  const std::vector<SimdTarget>& targets = supported_vector_targets();
+  if (targets.empty()) GTEST_SKIP() << "no vector target runs here";
+  int cases = 0;
+  for (SimdTarget target : targets)
+    for (bool alike : {true, false})
+      for (bool drag : {true, false})
+        for (bool external : {true, false})
+          for (auto [half_kicks, drift] : {std::pair{2, true}, {1, true}, {1, false}}) {
+            SCOPED_TRACE(::testing::Message()
+                         << simd_target_name(target) << " alike " << alike << " drag " << drag
+                         << " external " << external << " half kicks " << half_kicks << " drift "
+                         << drift);
+            KickArrays vector = random_kick_arrays(n, 5), reference = vector;
+            const KickInput in = kick_input_of(vector, target, alike, drag, external);
+            const KickResult r = kick_vectors(in, half_kicks, drift, first, n);
+            EXPECT_LE(r.end, n);
+            EXPECT_GT(r.end + 8, n);  // at most 8 lanes: less than a vector left
+            EXPECT_FALSE(r.nan);
+            reference_kick(reference, in, half_kicks, drift, first, r.end);
+            int differing = 0;
+            double vmax2 = 0.0;
+            for (std::size_t i = 0; i < n; ++i) {
+              for (auto member :
+                   {&KickArrays::x, &KickArrays::v, &KickArrays::w, &KickArrays::f, &KickArrays::t})
+                differing += (vector.*member)[i] == (reference.*member)[i] ? 0 : 1;
+              if (i >= first && i < r.end) vmax2 = std::max(vmax2, norm2(reference.v[i]));
+            }
+            EXPECT_EQ(differing, 0);
+            EXPECT_EQ(r.vmax2, drift ? vmax2 : 0.0);
+            ++cases;
+          }
+  EXPECT_EQ(cases, 24 * static_cast<int>(targets.size()));
+}
+
+TEST(PairKernel, VectorKickReportsANaNVelocity) {
+  const std::vector<SimdTarget>& targets = supported_vector_targets();
+  if (targets.empty()) GTEST_SKIP() << "no vector target runs here";
+  for (SimdTarget target : targets) {
+    KickArrays a = random_kick_arrays(16, 9);
+    a.f[5].y = std::nan("");
+    const KickResult r = kick_vectors(kick_input_of(a, target, true, true, false), 2, true, 0, 16);
+    EXPECT_EQ(r.end, 16u) << simd_target_name(target);
+    EXPECT_TRUE(r.nan) << simd_target_name(target);
+  }
+}
+
+TEST(PairKernel, VectorKickMatchesScalarWithDragAndExternalForcesOverARun) {
+  // The whole system, scalar against every vector target (the kick runs on the case's target),
+  // with the drag and an external force on every pebble.
+  auto with_fluid = [](DemSystem sys) {
+    const std::size_t n = sys.particles().size();
+    std::vector<Vec3> ext(n);
+    for (std::size_t i = 0; i < n; ++i)
+      ext[i] = 9.81 * sys.particles().mass[i] * Vec3{0.3, 0.0, -0.2};
+    sys.set_external_forces(ext);
+    sys.set_drag(std::vector<double>(n, 0.5), std::vector<Vec3>(n, Vec3{0.1, 0.0, -0.3}));
+    return sys;
+  };
+  for (double spread : {0.0, 0.1}) {
+    DemSystem scalar = with_fluid(colliding_bed(spread, SimdTarget::scalar));
+    scalar.run(6000);
+    for (SimdTarget target : supported_vector_targets()) {
+      SCOPED_TRACE(::testing::Message() << simd_target_name(target) << " spread " << spread);
+      DemSystem vector = with_fluid(colliding_bed(spread, target));
+      vector.run(6000);
+      expect_same_state(scalar, vector);
+    }
+  }
 }
