@@ -85,7 +85,16 @@ std::pair<std::size_t, std::size_t> static_block(std::size_t n, int threads, int
   const std::size_t begin = q * id + r;
   return {begin, begin + q};
 }
+
 }  // namespace
+
+std::pair<std::size_t, std::size_t> DemSystem::thread_block(int threads, int tid) const {
+  const std::size_t n = particles_.size();
+  if (foreign_key_ ==
+      std::array<std::int64_t, 3>{list_.builds(), threads, static_cast<std::int64_t>(n)})
+    return {split_[tid], split_[tid + 1]};
+  return static_block(n, threads, tid);
+}
 
 void DemSystem::compute_forces(int moved, bool initialised) {
   sweep<0, false>(moved, initialised);
@@ -96,9 +105,10 @@ void DemSystem::find_foreign_ends(int threads) {
   const std::uint32_t* off = list_.offsets().data();
   const std::uint32_t* nbr = list_.partners().data();
   const std::size_t gap = list_.max_partner_gap();
+  split_ = work_split(list_, particles_.radius, threads);
   foreign_end_.assign(threads, 0);
   for (int q = 0; q < threads; ++q) {
-    const auto [first, last] = static_block(n, threads, q);
+    const std::size_t first = split_[q], last = split_[q + 1];
     std::size_t end = last;
     // Partners are sorted and j - i <= gap: only the last `gap` pebbles can reach past `last`.
     for (std::size_t i = last - first > gap ? last - gap : first; i < last; ++i)
@@ -171,9 +181,10 @@ DemSystem::SweepThread DemSystem::begin_thread(int threads, bool initialised) {
   const std::size_t n = particles_.size();
   SweepThread s;
   s.tid = omp_get_thread_num();
-  // Every pass of a step uses the same static partition (contiguous blocks), so each thread
-  // keeps the same pebbles (and their cache lines) from forces to kick to forces.
-  std::tie(s.first, s.last) = static_block(n, threads, s.tid);
+  // Every pass of a step uses the same partition (contiguous blocks of about equal work,
+  // work_split), so each thread keeps the same pebbles (and their cache lines) from forces to
+  // kick to forces.
+  std::tie(s.first, s.last) = thread_block(threads, s.tid);
   s.f = particles_.force.data();
   s.t = particles_.torque.data();
   if (s.tid + 1 < threads) {
@@ -486,7 +497,7 @@ double DemSystem::kick() {
   double vmax2 = 0.0;
 #pragma omp parallel num_threads(threads) reduction(max : vmax2)
   {
-    const auto [first, last] = static_block(n, threads, omp_get_thread_num());
+    const auto [first, last] = thread_block(threads, omp_get_thread_num());
     KickInput in;
     vmax2 = std::max(vmax2,
                      kick_pebbles<half_kicks, drift>(first, last, kick_input(in) ? &in : nullptr));

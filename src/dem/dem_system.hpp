@@ -272,8 +272,11 @@ class DemSystem {
   /// Adds a drift with largest speed^2 `vmax2` to displacement_bound_; returns `moved` for
   /// compute_forces: 0 when no pebble can have moved past the skin, -1 when it must be checked.
   int advance_displacement_bound(double vmax2);
-  /// foreign_end_ for the current list and `threads`.
+  /// split_ and foreign_end_ for the current list and `threads`.
   void find_foreign_ends(int threads);
+  /// The pebbles [first, last) of thread `tid` of `threads`: split_ when it is for the current
+  /// list, else equal blocks.
+  std::pair<std::size_t, std::size_t> thread_block(int threads, int tid) const;
   /// Appends pebble i's wall contacts to `hits` (and keeps its history slots).
   void find_wall_hits(std::size_t i, WallBlock& hits);
   /// The reference wall contact (dem/contact.hpp): fills the results of `hits`.
@@ -319,6 +322,7 @@ class DemSystem {
   // Per thread: one past the farthest partner of its pebbles (at least its own end); the pebbles
   // of later threads below it get contributions from it. Valid for the key {builds, threads, n}.
   std::vector<std::size_t> foreign_end_;
+  std::vector<std::size_t> split_;  // thread q's pebbles: [split_[q], split_[q + 1])
   std::array<std::int64_t, 3> foreign_key_{-1, 0, 0};
   std::vector<Vec3> wall_force_buffer_;  // per thread
   std::vector<PairBlock> pair_blocks_;   // per thread, for the vector kernel

@@ -13,6 +13,38 @@
 
 namespace pebsim::dem {
 
+std::vector<std::size_t> work_split(const NeighborList& list, const std::vector<double>& radius,
+                                    int threads) {
+  const std::size_t n = radius.size(), t = static_cast<std::size_t>(threads);
+  std::vector<std::size_t> split(t + 1, n);
+  split[0] = 0;
+  if (threads == 1 || list.reference().size() != n || list.pebble_count() != n) {
+    for (std::size_t q = 1; q < t; ++q) split[q] = n * q / t;
+    return split;
+  }
+  const std::uint32_t* off = list.offsets().data();
+  const std::uint32_t* nbr = list.partners().data();
+  const Vec3* x = list.reference().data();
+  std::vector<std::uint64_t> work(n);
+  std::uint64_t total = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint64_t touching = 0;
+    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+      const double reach = radius[i] + radius[nbr[k]];
+      touching += norm2(x[i] - x[nbr[k]]) < reach * reach ? 1 : 0;
+    }
+    work[i] = 10 + (off[i + 1] - off[i]) + 15 * touching;
+    total += work[i];
+  }
+  std::uint64_t done = 0;
+  std::size_t q = 1;
+  for (std::size_t i = 0; i < n && q < t; ++i) {
+    done += work[i];
+    while (q < t && done * t >= total * q) split[q++] = i + 1;
+  }
+  return split;
+}
+
 int team_size(std::size_t n) {
   if (n < parallel_threshold) return 1;
   if (omp_get_dynamic()) omp_set_dynamic(0);

@@ -25,6 +25,19 @@ inline constexpr std::size_t parallel_threshold = 2000;
 /// thread its own block of pebbles, and OMP_DYNAMIC=true would shrink teams by the load average.
 int team_size(std::size_t n);
 
+class NeighborList;
+
+/// Contiguous blocks of pebbles of about equal work for `threads` threads: thread q takes
+/// [split[q], split[q + 1]) (split[0] = 0, split[threads] = n). A pebble's work is
+/// 10 + its listed pairs + 15 x those that touched at the list's build (the DEM sweep's cost on
+/// case 1's fill, fitted per step: ~14 ns a pebble, ~1.4 ns a listed pair, ~21 ns a touching
+/// one), so the dense and the loose parts of a bed (a packed bed above a floating fill) share the
+/// threads evenly. A function of the list alone (its build positions, which a checkpoint
+/// restores), so a restarted run splits as the first one did. Equal blocks when the list is not
+/// built for these `radius.size()` pebbles.
+std::vector<std::size_t> work_split(const NeighborList& list, const std::vector<double>& radius,
+                                    int threads);
+
 class NeighborList {
  public:
   /// `box_min`/`box_max`: region binned into cells (positions outside are clamped to edge cells).
@@ -52,6 +65,8 @@ class NeighborList {
   /// Partners of i are partners()[offsets()[i] .. offsets()[i+1]).
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
   const std::vector<std::uint32_t>& partners() const { return partners_; }
+  /// The positions of the last build (empty: never built).
+  const std::vector<Vec3>& reference() const { return reference_; }
   /// Tangential displacement history per pair, aligned with partners().
   std::vector<Vec3>& history() { return history_; }
   const std::vector<Vec3>& history() const { return history_; }

@@ -341,3 +341,58 @@ TEST(DemSystem, AddedMassSlowsTheAccelerationOfAFloatingPebble) {
     EXPECT_NEAR(sys.particles().velocity[0].z / (a * t), 1.0, 1e-9) << c;
   }
 }
+
+TEST(DemSystem, RestartOnTwoThreadsContinuesBitForBit) {
+  // The threads' split of the pebbles follows the work of the list (work_split), which the
+  // checkpoint restores with the list: a run restarted on two threads splits, hence adds, as the
+  // uninterrupted one.
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(2);
+  DemSystem a = falling_bed();
+  a.run(1600);
+  DemSystem b = falling_bed();
+  b.run(1000);
+  std::stringstream state;
+  b.write_state(state);
+  DemSystem c = falling_bed();
+  c.read_state(state);
+  c.run(600);
+  omp_set_num_threads(saved);
+  ASSERT_GT(a.neighbors().builds(), 2);
+  ASSERT_EQ(a.particles().size(), c.particles().size());
+  int differing = 0;
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    differing += !same_bits(a.particles().position[i].z, c.particles().position[i].z);
+    differing += !same_bits(a.particles().velocity[i].x, c.particles().velocity[i].x);
+  }
+  EXPECT_EQ(differing, 0);
+}
+
+TEST(WorkSplit, GivesTheDensePartOfABedFewerPebbles) {
+  // Pebbles 0-999 in a touching cubic lattice (six touching neighbours inside), pebbles 1000-2999
+  // far apart: two threads split where each has about half of the work, not half of the pebbles.
+  const double r = 0.03;
+  std::vector<Vec3> x;
+  for (int i = 0; i < 10; ++i)
+    for (int j = 0; j < 10; ++j)
+      for (int k = 0; k < 10; ++k) x.push_back(Vec3{1.0 * i, 1.0 * j, 1.0 * k} * (1.99 * r));
+  for (int i = 0; i < 2000; ++i) x.push_back(Vec3{1.0 + 0.1 * (i % 20), 0.1 * (i / 20), 2.0});
+  const std::vector<double> radius(x.size(), r);
+  NeighborList list(0.1 * 2 * r, Vec3{-0.1, -0.1, -0.1}, Vec3{3.1, 10.1, 2.2});
+  list.build(x, radius);
+  const std::vector<std::size_t> split = work_split(list, radius, 2);
+  ASSERT_EQ(split.size(), 3u);
+  EXPECT_EQ(split[0], 0u);
+  EXPECT_EQ(split[2], x.size());
+  // Work: the lattice ~1000 x (10 + 16 x ~3 pairs listed under each pebble), the loose ones 10.
+  EXPECT_LT(split[1], 800u);
+  EXPECT_GT(split[1], 400u);
+  // Three threads, and one: ordered, complete.
+  const std::vector<std::size_t> three = work_split(list, radius, 3);
+  EXPECT_TRUE(std::is_sorted(three.begin(), three.end()));
+  EXPECT_EQ(three.back(), x.size());
+  EXPECT_EQ(work_split(list, radius, 1), (std::vector<std::size_t>{0, x.size()}));
+  // A list not built for these pebbles: equal blocks.
+  const std::vector<double> more(x.size() + 10, r);
+  EXPECT_EQ(work_split(list, more, 2)[1], more.size() / 2);
+}
