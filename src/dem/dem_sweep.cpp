@@ -6,10 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <tuple>
 #include <utility>
 
 #include "core/error.hpp"
+#include "core/stop.hpp"
 #include "dem/contact.hpp"
 #include "dem/dem_error.hpp"
 #include "dem/dem_system.hpp"
@@ -526,12 +528,20 @@ void DemSystem::run(std::int64_t n) {
                               [](const Vec3& e) { return e != Vec3{}; });
   int moved = advance_displacement_bound(kick<1, true>());
   for (std::int64_t k = 0; k < n; ++k) {
-    if (k + 1 < n)
+    // A stop request (SIGINT/SIGTERM) ends the run with the step under way, the pebbles then
+    // between steps, and the drivers write their results. That step's list build must not take
+    // the request for one that came during it (and throw): it runs as part of finishing.
+    const bool stopping = k + 1 < n && stop_requested();
+    if (k + 1 < n && !stopping) {
       moved = advance_displacement_bound(sweep<2, true>(moved, true));
-    else
+    } else {
+      std::optional<FinishingScope> finishing;
+      if (stopping) finishing.emplace();
       sweep<1, false>(moved, true);
+    }
     time_ += settings_.time_step;
     ++steps_;
+    if (stopping) break;
   }
 }
 

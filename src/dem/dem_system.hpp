@@ -122,7 +122,8 @@ class DemSystem {
 
   /// Advances one time step.
   void step() { run(1); }
-  /// Advances n steps (the same numbers as n calls of step(), in fewer passes over the pebbles).
+  /// Advances n steps (the same numbers as n calls of step(), in fewer passes over the pebbles),
+  /// or fewer when a stop is requested (core/stop.hpp): then it ends with the step under way.
   void run(std::int64_t n);
   /// Appends pebbles (e.g. an insertion batch). Throws when one lies outside the cavity. The
   /// pebbles already in keep the forces of the current step (their contacts are not evaluated

@@ -245,6 +245,9 @@ class CoupledRun {
     output_seconds_ += output.seconds();
     if (options_.progress && sys_.steps() % progress_interval == 0)
       progress.update(sys_.steps(), sys_.time(), sys_.energy().kinetic());
+    // A stop that came during the run of steps: end between steps, with full results, instead
+    // of starting an exchange it would interrupt.
+    if (stop_requested()) return;
     if (!schedule_.exchange_due(sys_.steps())) return;
     exchange(schedule_.regular_solve(coupler_.has_fields()));
     drift_ = WindowDrift{};
