@@ -27,18 +27,26 @@ DemSystem small_bed() {
 bool same_bits(double a, double b) {
   return std::memcmp(&a, &b, sizeof(double)) == 0;
 }
+
+// A bed of `make` run `first` steps, checkpointed, read into a fresh system of the same case and
+// run `then` more steps.
+template <class Make>
+DemSystem restarted(Make make, std::int64_t first, std::int64_t then) {
+  DemSystem b = make();
+  b.run(first);
+  std::stringstream state;
+  b.write_state(state);
+  DemSystem c = make();  // a fresh system of the same case
+  c.read_state(state);
+  c.run(then);
+  return c;
+}
 }  // namespace
 
 TEST(DemSystem, RestartFromAStateContinuesBitForBit) {
   DemSystem a = small_bed();
   a.run(3000);
-  DemSystem b = small_bed();
-  b.run(1500);
-  std::stringstream state;
-  b.write_state(state);
-  DemSystem c = small_bed();  // a fresh system of the same case
-  c.read_state(state);
-  c.run(1500);
+  DemSystem c = restarted(small_bed, 1500, 1500);
   ASSERT_EQ(a.steps(), c.steps());
   EXPECT_TRUE(same_bits(a.time(), c.time()));
   ASSERT_EQ(a.particles().size(), c.particles().size());
@@ -350,13 +358,7 @@ TEST(DemSystem, RestartOnTwoThreadsContinuesBitForBit) {
   omp_set_num_threads(2);
   DemSystem a = falling_bed();
   a.run(1600);
-  DemSystem b = falling_bed();
-  b.run(1000);
-  std::stringstream state;
-  b.write_state(state);
-  DemSystem c = falling_bed();
-  c.read_state(state);
-  c.run(600);
+  DemSystem c = restarted(falling_bed, 1000, 600);
   omp_set_num_threads(saved);
   ASSERT_GT(a.neighbors().builds(), 2);
   ASSERT_EQ(a.particles().size(), c.particles().size());
