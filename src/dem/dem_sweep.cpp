@@ -369,40 +369,49 @@ void DemSystem::add_deferred(const SweepThread& s) {
 }
 
 template <int half_kicks, bool drift>
+void DemSystem::sweep_thread(SweepThread& s, const SweepInput& in, TeamBarrier& barrier) {
+  // Both paths add the contributions in the same order: per pebble every pair in list order
+  // (a pair adds to both its pebbles), then its walls, then what earlier threads added.
+  if (in.vector_kernel)
+    vector_sweep<half_kicks, drift>(s, in.pairs, in.walls);
+  else
+    scalar_sweep<half_kicks, drift>(s);
+  // Any left: a pebble with too many partners ends no block.
+  kick_block<half_kicks, drift>(s, s.last);
+  wall_force_buffer_[s.tid] = s.wall_sum;
+  if (in.threads > 1) {
+    // The deferred pebbles: add what earlier threads contributed, in thread order
+    // (deterministic for a fixed thread count); then kick them.
+    barrier.wait(in.spin);
+    add_deferred(s);
+    if constexpr (half_kicks > 0) {
+      const KickInput* vector = s.kick.target == SimdTarget::scalar ? nullptr : &s.kick;
+      s.vmax2 = std::max(s.vmax2, kick_pebbles<half_kicks, drift>(s.first, s.deferred_end, vector));
+    }
+  }
+}
+
+template <int half_kicks, bool drift>
 double DemSystem::sweep(int moved, bool initialised) {
   const int threads = prepare_sweep(moved);
-  const bool vector_kernel = uses_vector_kernel();
   const ContactLaw pl = pebble_law_, wl = wall_law_;  // copies the kernels read
-  const PairInput pairs = pair_input(pl);
-  const WallInput walls = wall_input(wl);
+  const SweepInput in{pair_input(pl), wall_input(wl), uses_vector_kernel(), threads,
+                      spin_gauge_.spin()};
+  TeamBarrier barrier(threads);
   bool too_many_partners = false;
   double vmax2 = 0.0;
 #pragma omp parallel num_threads(threads) reduction(|| : too_many_partners) reduction(max : vmax2)
   {
     SweepThread s = begin_thread(threads, initialised);
-    // Both paths add the contributions in the same order: per pebble every pair in list order
-    // (a pair adds to both its pebbles), then its walls, then what earlier threads added.
-    if (vector_kernel)
-      vector_sweep<half_kicks, drift>(s, pairs, walls);
-    else
-      scalar_sweep<half_kicks, drift>(s);
-    kick_block<half_kicks, drift>(
-        s, s.last);  // any left: a pebble with too many partners ends no block
-    wall_force_buffer_[s.tid] = s.wall_sum;
-    if (threads > 1) {
-      // The deferred pebbles: add what earlier threads contributed, in thread order
-      // (deterministic for a fixed thread count); then kick them.
-#pragma omp barrier
-      add_deferred(s);
-      if constexpr (half_kicks > 0) {
-        const KickInput* vector = s.kick.target == SimdTarget::scalar ? nullptr : &s.kick;
-        s.vmax2 =
-            std::max(s.vmax2, kick_pebbles<half_kicks, drift>(s.first, s.deferred_end, vector));
-      }
-    }
+    sweep_thread<half_kicks, drift>(s, in, barrier);
     vmax2 = std::max(vmax2, s.vmax2);
     too_many_partners = too_many_partners || s.too_many_partners;
   }
+  finish_sweep(too_many_partners);
+  return vmax2;
+}
+
+void DemSystem::finish_sweep(bool too_many_partners) {
   if (too_many_partners)
     throw DemError(DemError::Cause::too_many_neighbours,
                    fmt::format("a pebble has more than {} neighbours at t = {:.6g} s: overlaps "
@@ -412,7 +421,6 @@ double DemSystem::sweep(int moved, bool initialised) {
   wall_force_ = Vec3{};
   for (const Vec3& w : wall_force_buffer_) wall_force_ += w;
   forces_valid_ = true;
-  return vmax2;
 }
 
 bool DemSystem::kick_input(KickInput& in) {
@@ -513,7 +521,86 @@ int DemSystem::advance_displacement_bound(double vmax2) {
   // so the list is rebuilt at the same steps as by checking every step (the 1 % margin covers
   // rounding), without streaming the reference positions every step.
   displacement_bound_ += std::sqrt(vmax2) * settings_.time_step;
-  return displacement_bound_ < 0.99 * std::sqrt(list_.rebuild_distance2()) ? 0 : -1;
+  return moved_within(displacement_bound_);
+}
+
+int DemSystem::moved_within(double bound) const {
+  return bound < 0.99 * std::sqrt(list_.rebuild_distance2()) ? 0 : -1;
+}
+
+std::int64_t DemSystem::run_team(std::int64_t steps, int& moved) {
+  const int threads = prepare_sweep(0);
+  const ContactLaw pl = pebble_law_, wl = wall_law_;  // copies the kernels read
+  const SweepInput in{pair_input(pl), wall_input(wl), uses_vector_kernel(), threads,
+                      spin_gauge_.spin()};
+  const double dt = settings_.time_step;
+  const double rebuild_distance2 = list_.rebuild_distance2();
+  TeamBarrier barrier(threads);
+  // What each step's end shares, per thread on its own cache line; two steps' worth, so that a
+  // thread writing the next step's never overwrites what another still reads of this one.
+  struct alignas(64) Slot {
+    double vmax2 = 0.0, d2 = 0.0;
+    bool too_many_partners = false, stop = false;
+  };
+  std::vector<Slot> slots(2 * static_cast<std::size_t>(threads));
+  std::vector<SpinGauge::Mark> marks(2 * static_cast<std::size_t>(threads));
+  std::int64_t done = 0;
+  bool too_many_partners = false;
+#pragma omp parallel num_threads(threads)
+  {
+    const int tid = omp_get_thread_num();
+    marks[2 * tid] = SpinGauge::Mark::now();
+    // Every thread reduces the same slots in the same order, so all take the same decisions.
+    double bound = displacement_bound_;
+    int next = 0;
+    bool overfull = false;
+    std::int64_t k = 0;
+    while (true) {
+      SweepThread s = begin_thread(threads, true);
+      sweep_thread<2, true>(s, in, barrier);
+      Slot* step = slots.data() + (k & 1) * threads;
+      step[tid].vmax2 = s.vmax2;
+      step[tid].too_many_partners = s.too_many_partners;
+      if (tid == 0) step[0].stop = stop_requested();  // one answer for the whole team
+      barrier.wait(in.spin);
+      ++k;
+      double vmax2 = 0.0;
+      for (int q = 0; q < threads; ++q) {
+        vmax2 = std::max(vmax2, step[q].vmax2);
+        overfull = overfull || step[q].too_many_partners;
+      }
+      // advance_displacement_bound and, when it asks, update_neighbors' check, each thread over
+      // its own pebbles.
+      bound += std::sqrt(vmax2) * dt;
+      next = moved_within(bound);
+      if (overfull) break;
+      if (next < 0) {
+        step[tid].d2 = list_.max_displacement2(particles_.position, s.first, s.last);
+        barrier.wait(in.spin);
+        double d2 = 0.0;
+        for (int q = 0; q < threads; ++q) d2 = std::max(d2, step[q].d2);
+        if (!(d2 <= rebuild_distance2)) {
+          next = 1;  // a rebuild is due: that step runs outside the team
+          break;
+        }
+        bound = std::sqrt(d2), next = 0;
+      }
+      if (k >= steps || step[0].stop) break;
+    }
+    marks[2 * tid + 1] = SpinGauge::Mark::now();
+    if (tid == 0) {
+      done = k, moved = next, too_many_partners = overfull;
+      displacement_bound_ = bound;
+    }
+  }
+  for (int q = 0; q < threads; ++q) spin_gauge_.add(marks[2 * q], marks[2 * q + 1]);
+  // The clock as the steps one by one would advance it (before the step that failed).
+  for (std::int64_t k = 0; k + 1 < done; ++k) time_ += dt;
+  steps_ += done - 1;
+  finish_sweep(too_many_partners);
+  time_ += dt;
+  ++steps_;
+  return done;
 }
 
 void DemSystem::run(std::int64_t n) {
@@ -527,12 +614,18 @@ void DemSystem::run(std::int64_t n) {
   has_external_ = std::any_of(particles_.external_force.begin(), particles_.external_force.end(),
                               [](const Vec3& e) { return e != Vec3{}; });
   int moved = advance_displacement_bound(kick<1, true>());
+  // Between list builds the steps run in one parallel region (run_team): no start and end of a
+  // region per step.
+  const bool team = team_size(particles_.size()) > 1 && !rebuild_every_step_;
   for (std::int64_t k = 0; k < n; ++k) {
     // A stop request (SIGINT/SIGTERM) ends the run with the step under way, the pebbles then
     // between steps, and the drivers write their results. That step's list build must not take
     // the request for one that came during it (and throw): it runs as part of finishing.
     const bool stopping = k + 1 < n && stop_requested();
-    if (k + 1 < n && !stopping) {
+    if (team && k + 1 < n && !stopping && moved == 0) {
+      k += run_team(n - 1 - k, moved) - 1;
+      continue;
+    } else if (k + 1 < n && !stopping) {
       moved = advance_displacement_bound(sweep<2, true>(moved, true));
     } else {
       std::optional<FinishingScope> finishing;

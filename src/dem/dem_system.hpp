@@ -17,6 +17,7 @@
 #include "dem/neighbor_list.hpp"
 #include "dem/pair_kernel.hpp"
 #include "dem/particle_set.hpp"
+#include "dem/team_barrier.hpp"
 #include "geometry/cavity.hpp"
 
 namespace pebsim::dem {
@@ -222,10 +223,31 @@ class DemSystem {
     bool too_many_partners = false;
   };
 
+  /// What every thread of a sweep reads.
+  struct SweepInput {
+    PairInput pairs;
+    WallInput walls;
+    bool vector_kernel = false;
+    int threads = 1;
+    bool spin = false;  ///< the barrier may spin (SpinGauge)
+  };
+
   /// compute_forces, and per block of pebbles, as soon as the block's forces are complete, the
   /// kick of kick_pebbles (none when half_kicks = 0); returns the largest v^2 of the kicks.
   template <int half_kicks, bool drift>
   double sweep(int moved, bool initialised);
+  /// One thread's part of sweep(), from its SweepThread (begin_thread) on; waits at `barrier`
+  /// for the other threads before it adds and kicks its deferred pebbles.
+  template <int half_kicks, bool drift>
+  void sweep_thread(SweepThread& s, const SweepInput& in, TeamBarrier& barrier);
+  /// The serial end of a sweep: fails on a pebble with too many partners; the wall force.
+  void finish_sweep(bool too_many_partners);
+  /// Up to `steps` whole steps (a sweep with the closing and opening kicks each) in one
+  /// parallel region, while no list build is due: the same steps as one sweep each, without a
+  /// region's start and end per step (its threads meet at a TeamBarrier). Needs `moved` = 0 and
+  /// valid forces; returns the steps done (at least one) and sets `moved` for the next step
+  /// (1: a rebuild is due). Ends early on a stop request.
+  std::int64_t run_team(std::int64_t steps, int& moved);
   /// The serial start of a sweep (list, buffers, blocks); returns the thread count.
   int prepare_sweep(int moved);
   /// What the vector pair kernel reads, with law `pl` (alike pebbles: R* and m* precomputed).
@@ -273,6 +295,8 @@ class DemSystem {
   /// Adds a drift with largest speed^2 `vmax2` to displacement_bound_; returns `moved` for
   /// compute_forces: 0 when no pebble can have moved past the skin, -1 when it must be checked.
   int advance_displacement_bound(double vmax2);
+  /// `moved` for a displacement bound `bound`: 0 when it is safely below skin / 2, else -1.
+  int moved_within(double bound) const;
   /// split_ and foreign_end_ for the current list and `threads`.
   void find_foreign_ends(int threads);
   /// The pebbles [first, last) of thread `tid` of `threads`: split_ when it is for the current
@@ -343,6 +367,7 @@ class DemSystem {
   double displacement_bound_ = std::numeric_limits<double>::infinity();
   bool alike_ = false;  // all_alike(), refreshed at every list build and invalidate()
   bool rebuild_every_step_ = false;
+  SpinGauge spin_gauge_;  // whether the team's barriers may spin
 };
 
 }  // namespace pebsim::dem

@@ -68,6 +68,18 @@ double NeighborList::max_displacement2(const std::vector<Vec3>& position) const 
   return bad ? unknown : d2max;
 }
 
+double NeighborList::max_displacement2(const std::vector<Vec3>& position, std::size_t first,
+                                       std::size_t last) const {
+  double d2max = 0.0;
+  int bad = 0;
+  for (std::size_t i = first; i < last; ++i) {
+    const double d2 = norm2(position[i] - reference_[i]);
+    d2max = std::max(d2max, d2);
+    bad |= std::isnan(d2) ? 1 : 0;
+  }
+  return bad ? std::numeric_limits<double>::infinity() : d2max;
+}
+
 int NeighborList::cell_of(const Vec3& p) const {
   auto idx = [this](double v, double lo, int n) {
     const int k = static_cast<int>(std::floor((v - lo) / cell_size_));

@@ -48,6 +48,10 @@ class NeighborList {
   /// Largest squared displacement of a pebble since the last build; infinite when never built
   /// for these pebbles or a position is NaN.
   double max_displacement2(const std::vector<Vec3>& position) const;
+  /// The same over pebbles [first, last) only, on the calling thread (the list is built for
+  /// these pebbles).
+  double max_displacement2(const std::vector<Vec3>& position, std::size_t first,
+                           std::size_t last) const;
   /// The squared displacement beyond which a rebuild is due.
   double rebuild_distance2() const { return 0.25 * skin_ * skin_; }
   /// Rebuilds from the current positions, keeping the history of pairs that remain. Throws
