@@ -1,7 +1,14 @@
 #include "dem/team_barrier.hpp"
 
 #include <chrono>
+#include <climits>
 #include <cstdio>
+
+#if defined(__linux__)
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+#endif
 
 namespace pebsim::dem {
 
@@ -22,6 +29,29 @@ std::int64_t steady_ns() {
       .count();
 }
 
+// Sleeps while `word` holds `value`. On Linux straight on a futex: std::atomic::wait would first
+// yield the core a few times (libstdc++), and a yielding thread on a shared core can lose it for
+// a whole time slice, where a sleeping one is woken at once.
+void sleep_while(std::atomic<std::uint32_t>& word, std::uint32_t value) {
+#if defined(__linux__)
+  static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t));
+  while (word.load(std::memory_order_seq_cst) == value)
+    syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&word), FUTEX_WAIT_PRIVATE, value, nullptr,
+            nullptr, 0);
+#else
+  while (word.load(std::memory_order_seq_cst) == value) word.wait(value, std::memory_order_seq_cst);
+#endif
+}
+
+void wake_all(std::atomic<std::uint32_t>& word) {
+#if defined(__linux__)
+  syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&word), FUTEX_WAKE_PRIVATE, INT_MAX, nullptr,
+          nullptr, 0);
+#else
+  word.notify_all();
+#endif
+}
+
 }  // namespace
 
 void TeamBarrier::wait(bool spin) {
@@ -32,7 +62,7 @@ void TeamBarrier::wait(bool spin) {
     // goes to sleep either sees the new generation or is counted here.
     arrived_.store(0, std::memory_order_relaxed);
     generation_.store(generation + 1, std::memory_order_seq_cst);
-    if (sleepers_.load(std::memory_order_seq_cst) > 0) generation_.notify_all();
+    if (sleepers_.load(std::memory_order_seq_cst) > 0) wake_all(generation_);
     return;
   }
   if (spin) {
@@ -44,8 +74,7 @@ void TeamBarrier::wait(bool spin) {
     }
   }
   sleepers_.fetch_add(1, std::memory_order_seq_cst);
-  while (generation_.load(std::memory_order_seq_cst) == generation)
-    generation_.wait(generation, std::memory_order_acquire);
+  sleep_while(generation_, generation);
   sleepers_.fetch_sub(1, std::memory_order_relaxed);
 }
 
