@@ -143,10 +143,10 @@ double DemSystem::memory_bytes_per_pebble() const {
   const double other =
       list_.memory_bytes() + wall_feature_.capacity() * sizeof(int) +
       (temperature_.capacity() + drag_coefficient_.capacity() + drag_shrink_.capacity()) * 8.0 +
-      (wall_history_.capacity() + force_buffer_.capacity() + torque_buffer_.capacity() +
-       drag_velocity_.capacity() + drag_push_.capacity()) *
-          sizeof(Vec3);
-  return (particle_bytes + other) / static_cast<double>(P.size());
+      (wall_history_.capacity() + drag_velocity_.capacity() + drag_push_.capacity()) * sizeof(Vec3);
+  double logs = 0.0;
+  for (const ZoneLog& log : zone_logs_) logs += log.adds.capacity() * sizeof(ZoneAdd);
+  return (particle_bytes + other + logs) / static_cast<double>(P.size());
 }
 
 }  // namespace pebsim::dem

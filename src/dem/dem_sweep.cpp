@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -107,17 +108,43 @@ void DemSystem::find_foreign_ends(int threads) {
   const std::uint32_t* off = list_.offsets().data();
   const std::uint32_t* nbr = list_.partners().data();
   const std::size_t gap = list_.max_partner_gap();
-  split_ = work_split(list_, particles_.radius, threads);
+  split_ = work_split(list_, particles_.radius, threads, thread_speeds_.next_shares(threads),
+                      &split_work_);
   foreign_end_.assign(threads, 0);
+  tail_first_.assign(threads, 0);
   for (int q = 0; q < threads; ++q) {
     const std::size_t first = split_[q], last = split_[q + 1];
-    std::size_t end = last;
+    std::size_t end = last, tail = last;
     // Partners are sorted and j - i <= gap: only the last `gap` pebbles can reach past `last`.
     for (std::size_t i = last - first > gap ? last - gap : first; i < last; ++i)
-      if (off[i + 1] > off[i]) end = std::max<std::size_t>(end, nbr[off[i + 1] - 1] + 1);
+      if (off[i + 1] > off[i] && nbr[off[i + 1] - 1] >= last) {
+        end = std::max<std::size_t>(end, nbr[off[i + 1] - 1] + 1);
+        tail = std::min(tail, i);
+      }
     foreign_end_[q] = end;
+    tail_first_[q] = tail;
   }
   foreign_key_ = {list_.builds(), threads, static_cast<std::int64_t>(n)};
+  // Room for every contribution a listed pair can log: both of a pair under a zone pebble, the
+  // partner's of one under a later pebble of the tail.
+  zone_logs_.resize(threads);
+  for (int q = 0; q < threads; ++q) {
+    const std::size_t zone_end = deferred_end_of(q);
+    const std::size_t tail = std::max(tail_first_[q], zone_end);
+    const std::size_t room =
+        2 * (off[zone_end] - off[split_[q]]) + (off[split_[q + 1]] - off[tail]);
+    if (zone_logs_[q].adds.size() < room) zone_logs_[q].adds.resize(room);
+  }
+}
+
+std::size_t DemSystem::deferred_end_of(int tid) const {
+  // Its first pebbles up to the farthest partner of an earlier thread's pebbles. At least eight:
+  // the kernel loads the owners' data eight pebbles at a time, and the unused lanes of the
+  // previous thread's last load must not see pebbles that move meanwhile.
+  const std::size_t first = split_[tid], last = split_[tid + 1];
+  std::size_t end = tid > 0 ? first + 8 : first;
+  for (int q = 0; q < tid; ++q) end = std::max(end, foreign_end_[q]);
+  return std::min(end, last);
 }
 
 int DemSystem::prepare_sweep(int moved) {
@@ -127,13 +154,9 @@ int DemSystem::prepare_sweep(int moved) {
   if (foreign_key_ !=
       std::array<std::int64_t, 3>{list_.builds(), threads, static_cast<std::int64_t>(n)})
     find_foreign_ends(threads);
-  // Each thread adds straight into its own pebbles' force and torque; a pair's contribution to a
-  // later thread's pebble goes to the thread's buffer, which stays zero between steps (the
-  // reduction clears what it consumed).
-  if (force_buffer_.size() != n * (threads - 1)) {
-    force_buffer_.assign(n * (threads - 1), Vec3{});
-    torque_buffer_.assign(n * (threads - 1), Vec3{});
-  }
+  // Each thread adds straight into its own pebbles' force and torque but those of deferred
+  // zones, whose contributions it logs (zone_logs_).
+  thread_speeds_.prepare(threads);
   wall_force_buffer_.assign(threads, Vec3{});
   if (uses_vector_kernel() && pair_blocks_.size() != static_cast<std::size_t>(threads))
     pair_blocks_.resize(threads);
@@ -180,26 +203,19 @@ WallInput DemSystem::wall_input(const ContactLaw& wl) const {
 }
 
 DemSystem::SweepThread DemSystem::begin_thread(int threads, bool initialised) {
-  const std::size_t n = particles_.size();
   SweepThread s;
   s.tid = omp_get_thread_num();
-  // Every pass of a step uses the same partition (contiguous blocks of about equal work,
-  // work_split), so each thread keeps the same pebbles (and their cache lines) from forces to
-  // kick to forces.
+  // Every pass of a step uses the same partition (contiguous blocks of the work, work_split, in
+  // shares that follow the threads' measured speeds), so each thread keeps the same pebbles (and
+  // their cache lines) from forces to kick to forces.
   std::tie(s.first, s.last) = thread_block(threads, s.tid);
   s.f = particles_.force.data();
   s.t = particles_.torque.data();
-  if (s.tid + 1 < threads) {
-    s.fb = force_buffer_.data() + s.tid * n;
-    s.tb = torque_buffer_.data() + s.tid * n;
-  }
   // This thread's first pebbles up to `deferred_end` are partners of earlier threads' pebbles:
   // they are complete, and may move, only once those threads are done.
-  // At least eight: the kernel loads the owners' data eight pebbles at a time, and the unused
-  // lanes of the previous thread's last load must not see pebbles that move meanwhile.
-  s.deferred_end = s.tid > 0 ? s.first + 8 : s.first;
-  for (int q = 0; q < s.tid; ++q) s.deferred_end = std::max(s.deferred_end, foreign_end_[q]);
-  s.deferred_end = std::min(s.deferred_end, s.last);
+  s.deferred_end = threads > 1 ? deferred_end_of(s.tid) : s.first;
+  s.tail_first = threads > 1 ? tail_first_[s.tid] : s.last;
+  if (threads > 1) s.log = zone_logs_[s.tid].adds.data();
   s.kicked = s.first;
   kick_input(s.kick);
   if (!initialised)  // nobody else adds into this thread's pebbles in place
@@ -277,8 +293,11 @@ void DemSystem::vector_sweep(SweepThread& s, const PairInput& pairs, const WallI
         __builtin_prefetch(wall_history_.data() + i * max_wall_contacts + 3, 1);
       }
     evaluate_pair_block(block_input, i0, i1, block);
-    accumulate_pairs(block, pairs.uniform, s.f, s.t, s.last, s.fb, s.tb, pairs.history);
-    add_walls(s, i0, i1, &walls);
+    if (i0 < s.deferred_end || i1 > s.tail_first)
+      log_pairs(s, block, pairs.uniform, pairs.history);
+    else
+      accumulate_pairs(block, pairs.uniform, s.f, s.t, pairs.history);
+    add_walls(s, std::max(i0, s.deferred_end), i1, &walls);  // the zone's after the barrier
     kick_block<half_kicks, drift>(s, i1);
     i0 = i1;
   }
@@ -293,7 +312,7 @@ void DemSystem::scalar_pairs(SweepThread& s, std::size_t i0, std::size_t i1) {
   const std::uint32_t* nbr = list_.partners().data();
   Vec3* hist = list_.history().data();
   Vec3 *f = s.f, *t = s.t;
-  const std::size_t last = s.last;
+  const std::size_t last = s.last, zone_end = s.deferred_end;
   const double dt = settings_.time_step;
   ContactLaw law = pebble_law_;  // a copy: constants that no store of the loop can alias
   const double* temp = temperature_.data();  // only read when tabled
@@ -328,12 +347,15 @@ void DemSystem::scalar_pairs(SweepThread& s, std::size_t i0, std::size_t i1) {
       const ContactResult c =
           pair_contact(law, bi, {x[j], v[j], w[j], rad[j], mass[j]}, hist[k], dt);
       hist[k] = c.history;
-      f[i] += c.force;
-      t[i] += c.torque_i;
-      Vec3* fj = j < last ? f : s.fb;  // a later thread's pebble: into the buffer
-      Vec3* tj = j < last ? t : s.tb;
-      fj[j] -= c.force;
-      tj[j] += c.torque_j;
+      // A deferred zone's pebble (this thread's or a later one's): logged (add_deferred).
+      if (i < zone_end)
+        s.log[s.logged++] = ZoneAdd{static_cast<std::uint32_t>(i), c.force, c.torque_i};
+      else
+        f[i] += c.force, t[i] += c.torque_i;
+      if (j < zone_end || j >= last)
+        s.log[s.logged++] = ZoneAdd{j, -c.force, c.torque_j};
+      else
+        f[j] -= c.force, t[j] += c.torque_j;
     }
   }
 }
@@ -351,44 +373,82 @@ void DemSystem::scalar_sweep(SweepThread& s) {
       scalar_pairs<true, false>(s, i0, i1);
     else
       scalar_pairs<false, false>(s, i0, i1);
-    add_walls(s, i0, i1, nullptr);
+    add_walls(s, std::max(i0, s.deferred_end), i1, nullptr);  // the zone's after the barrier
     kick_block<half_kicks, drift>(s, i1);
   }
 }
 
-void DemSystem::add_deferred(const SweepThread& s) {
-  const std::size_t n = particles_.size();
-  for (std::size_t i = s.first; i < s.deferred_end; ++i)
-    for (int q = 0; q < s.tid; ++q)
-      if (i < foreign_end_[q]) {
-        s.f[i] += force_buffer_[q * n + i];
-        s.t[i] += torque_buffer_[q * n + i];
-        force_buffer_[q * n + i] = Vec3{};
-        torque_buffer_[q * n + i] = Vec3{};
+void DemSystem::log_pairs(SweepThread& s, const PairBlock& pairs, bool uniform, Vec3* history) {
+  // accumulate_pairs's additions, in its order, but those to deferred zones' pebbles logged.
+  const double* torque_j = uniform ? pairs.torque_i : pairs.torque_j;
+  for (std::uint32_t q = 0; q < pairs.touching; ++q) {
+    const auto i = static_cast<std::uint32_t>(pairs.owner[q]);
+    const auto j = static_cast<std::uint32_t>(pairs.partner[q]);
+    const double* h = pairs.history + 4 * q;
+    history[pairs.pair[q]] = Vec3{h[0], h[1], h[2]};
+    const double* fq = pairs.force + 4 * q;
+    const Vec3 force{fq[0], fq[1], fq[2]};
+    const Vec3 ti{pairs.torque_i[4 * q], pairs.torque_i[4 * q + 1], pairs.torque_i[4 * q + 2]};
+    const Vec3 tj{torque_j[4 * q], torque_j[4 * q + 1], torque_j[4 * q + 2]};
+    // x - y is x + (-y) in IEEE arithmetic: the logged negations add the same numbers.
+    if (i < s.deferred_end)
+      s.log[s.logged++] = ZoneAdd{i, force, -ti};
+    else
+      s.f[i] += force, s.t[i] -= ti;
+    if (j < s.deferred_end || j >= s.last)
+      s.log[s.logged++] = ZoneAdd{j, -force, -tj};
+    else
+      s.f[j] -= force, s.t[j] -= tj;
+  }
+}
+
+void DemSystem::add_deferred(SweepThread& s) {
+  // Thread q's contributions come from pairs under its pebbles, which precede this thread's: in
+  // thread order, then its own, every pebble of the zone sums its pairs in list order, as one
+  // thread does whatever the split.
+  for (int q = 0; q <= s.tid; ++q) {
+    const ZoneLog& log = zone_logs_[q];
+    for (std::size_t r = 0; r < log.size; ++r) {
+      const ZoneAdd& a = log.adds[r];
+      if (a.pebble >= s.first && a.pebble < s.deferred_end) {
+        s.f[a.pebble] += a.force;
+        s.t[a.pebble] += a.torque;
       }
+    }
+  }
+}
+
+template <int half_kicks, bool drift>
+void DemSystem::finish_deferred(SweepThread& s, const SweepInput& in) {
+  add_deferred(s);
+  add_walls(s, s.first, s.deferred_end, in.vector_kernel ? &in.walls : nullptr);
+  if constexpr (half_kicks > 0) {
+    const KickInput* vector = s.kick.target == SimdTarget::scalar ? nullptr : &s.kick;
+    s.vmax2 = std::max(s.vmax2, kick_pebbles<half_kicks, drift>(s.first, s.deferred_end, vector));
+  }
 }
 
 template <int half_kicks, bool drift>
 void DemSystem::sweep_thread(SweepThread& s, const SweepInput& in, TeamBarrier& barrier) {
-  // Both paths add the contributions in the same order: per pebble every pair in list order
-  // (a pair adds to both its pebbles), then its walls, then what earlier threads added.
+  // Both paths add the contributions in the same order, whatever the thread count and split:
+  // per pebble every pair in list order (a pair adds to both its pebbles), then its walls.
+  const auto start = std::chrono::steady_clock::now();
   if (in.vector_kernel)
     vector_sweep<half_kicks, drift>(s, in.pairs, in.walls);
   else
     scalar_sweep<half_kicks, drift>(s);
   // Any left: a pebble with too many partners ends no block.
   kick_block<half_kicks, drift>(s, s.last);
-  wall_force_buffer_[s.tid] = s.wall_sum;
   if (in.threads > 1) {
-    // The deferred pebbles: add what earlier threads contributed, in thread order
-    // (deterministic for a fixed thread count); then kick them.
+    // How fast this thread got through its work (the next split's shares), then the deferred
+    // zone, once every thread has logged what it adds there.
+    const std::chrono::duration<double> busy = std::chrono::steady_clock::now() - start;
+    thread_speeds_.record(s.tid, split_work_[s.tid], busy.count());
+    zone_logs_[s.tid].size = s.logged;
     barrier.wait(in.spin);
-    add_deferred(s);
-    if constexpr (half_kicks > 0) {
-      const KickInput* vector = s.kick.target == SimdTarget::scalar ? nullptr : &s.kick;
-      s.vmax2 = std::max(s.vmax2, kick_pebbles<half_kicks, drift>(s.first, s.deferred_end, vector));
-    }
+    finish_deferred<half_kicks, drift>(s, in);
   }
+  wall_force_buffer_[s.tid] = s.wall_sum;
 }
 
 template <int half_kicks, bool drift>
@@ -421,186 +481,6 @@ void DemSystem::finish_sweep(bool too_many_partners) {
   wall_force_ = Vec3{};
   for (const Vec3& w : wall_force_buffer_) wall_force_ += w;
   forces_valid_ = true;
-}
-
-bool DemSystem::kick_input(KickInput& in) {
-  in.target = resolve_simd_target(settings_.simd);
-  if (in.target == SimdTarget::scalar) return false;
-  auto& P = particles_;
-  in.position = P.position.data();
-  in.velocity = P.velocity.data();
-  in.angular_velocity = P.angular_velocity.data();
-  in.force = P.force.data();
-  in.torque = P.torque.data();
-  in.external_force = has_external_ ? P.external_force.data() : nullptr;
-  const bool drag = !drag_shrink_.empty();
-  in.drag_push = drag ? drag_push_.data() : nullptr;
-  in.drag_shrink = drag ? drag_shrink_.data() : nullptr;
-  in.mass = P.mass.data();
-  in.inv_mass = P.inv_mass.data();
-  in.inv_inertia = P.inv_inertia.data();
-  in.alike = alike_;
-  in.gravity = settings_.gravity;
-  in.dt = settings_.time_step;
-  return true;
-}
-
-template <int half_kicks, bool drift>
-double DemSystem::kick_pebbles(std::size_t first, std::size_t last, const KickInput* vector) {
-  if (!vector || last <= first) return kick_scalar<half_kicks, drift>(first, last);
-  const KickResult r = kick_vectors(*vector, half_kicks, drift, first, last);
-  const double rest = kick_scalar<half_kicks, drift>(r.end, last);
-  return r.nan ? std::numeric_limits<double>::infinity() : std::max(r.vmax2, rest);
-}
-
-template <int half_kicks, bool drift>
-double DemSystem::kick_scalar(std::size_t first, std::size_t last) {
-  const double dt = settings_.time_step, half = 0.5 * dt;
-  auto& P = particles_;
-  const Vec3 g = settings_.gravity;
-  // Alike pebbles: one mass and inertia for all (element 0), so the pass streams less memory.
-  const std::size_t each = alike_ ? 0 : 1;
-  const double *mass = P.mass.data(), *inv_mass = P.inv_mass.data();
-  const double* inv_inertia = P.inv_inertia.data();
-  const bool external = has_external_;
-  const bool drag = !drag_shrink_.empty();
-  const Vec3* push = drag_push_.data();
-  const double* shrink = drag_shrink_.data();
-  double vmax2 = 0.0;
-  int bad = 0;
-  for (std::size_t i = first; i < last; ++i) {
-    const Vec3 f = P.force[i], t = P.torque[i];
-    const double cv = half * inv_mass[i * each], cw = half * inv_inertia[i * each];
-    Vec3 v = P.velocity[i], w = P.angular_velocity[i];
-    if (drag) {  // derive_drag: the drag K (U - v) at the kicked velocity
-      const Vec3 fu = f + push[i];
-      const double s = shrink[i];
-      for (int k = 0; k < half_kicks; ++k) {
-        v = (v + fu * cv) * s;
-        w += t * cw;
-      }
-    } else {
-      for (int k = 0; k < half_kicks; ++k) {
-        v += f * cv;
-        w += t * cw;
-      }
-    }
-    P.velocity[i] = v;
-    P.angular_velocity[i] = w;
-    if constexpr (drift) {
-      P.position[i] += v * dt;
-      const double v2 = norm2(v);
-      vmax2 = std::max(vmax2, v2);
-      bad |= std::isnan(v2) ? 1 : 0;  // std::max drops NaN
-      const Vec3 weight = g * mass[i * each];
-      P.force[i] = external ? weight + P.external_force[i] : weight;
-      P.torque[i] = Vec3{};
-    }
-  }
-  return bad ? std::numeric_limits<double>::infinity() : vmax2;
-}
-
-template <int half_kicks, bool drift>
-double DemSystem::kick() {
-  const std::size_t n = particles_.size();
-  const int threads = team_size(n);
-  double vmax2 = 0.0;
-#pragma omp parallel num_threads(threads) reduction(max : vmax2)
-  {
-    const auto [first, last] = thread_block(threads, omp_get_thread_num());
-    KickInput in;
-    vmax2 = std::max(vmax2,
-                     kick_pebbles<half_kicks, drift>(first, last, kick_input(in) ? &in : nullptr));
-  }
-  return vmax2;
-}
-
-int DemSystem::advance_displacement_bound(double vmax2) {
-  // This step's drift moved no pebble farther than sqrt(vmax2) dt. Only when the sum of these
-  // since the last check nears skin/2 are the displacements themselves checked (update_neighbors),
-  // so the list is rebuilt at the same steps as by checking every step (the 1 % margin covers
-  // rounding), without streaming the reference positions every step.
-  displacement_bound_ += std::sqrt(vmax2) * settings_.time_step;
-  return moved_within(displacement_bound_);
-}
-
-int DemSystem::moved_within(double bound) const {
-  return bound < 0.99 * std::sqrt(list_.rebuild_distance2()) ? 0 : -1;
-}
-
-std::int64_t DemSystem::run_team(std::int64_t steps, int& moved) {
-  const int threads = prepare_sweep(0);
-  const ContactLaw pl = pebble_law_, wl = wall_law_;  // copies the kernels read
-  const SweepInput in{pair_input(pl), wall_input(wl), uses_vector_kernel(), threads,
-                      spin_gauge_.spin()};
-  const double dt = settings_.time_step;
-  const double rebuild_distance2 = list_.rebuild_distance2();
-  TeamBarrier barrier(threads);
-  // What each step's end shares, per thread on its own cache line; two steps' worth, so that a
-  // thread writing the next step's never overwrites what another still reads of this one.
-  struct alignas(64) Slot {
-    double vmax2 = 0.0, d2 = 0.0;
-    bool too_many_partners = false, stop = false;
-  };
-  std::vector<Slot> slots(2 * static_cast<std::size_t>(threads));
-  std::vector<SpinGauge::Mark> marks(2 * static_cast<std::size_t>(threads));
-  std::int64_t done = 0;
-  bool too_many_partners = false;
-#pragma omp parallel num_threads(threads)
-  {
-    const int tid = omp_get_thread_num();
-    marks[2 * tid] = SpinGauge::Mark::now();
-    // Every thread reduces the same slots in the same order, so all take the same decisions.
-    double bound = displacement_bound_;
-    int next = 0;
-    bool overfull = false;
-    std::int64_t k = 0;
-    while (true) {
-      SweepThread s = begin_thread(threads, true);
-      sweep_thread<2, true>(s, in, barrier);
-      Slot* step = slots.data() + (k & 1) * threads;
-      step[tid].vmax2 = s.vmax2;
-      step[tid].too_many_partners = s.too_many_partners;
-      if (tid == 0) step[0].stop = stop_requested();  // one answer for the whole team
-      barrier.wait(in.spin);
-      ++k;
-      double vmax2 = 0.0;
-      for (int q = 0; q < threads; ++q) {
-        vmax2 = std::max(vmax2, step[q].vmax2);
-        overfull = overfull || step[q].too_many_partners;
-      }
-      // advance_displacement_bound and, when it asks, update_neighbors' check, each thread over
-      // its own pebbles.
-      bound += std::sqrt(vmax2) * dt;
-      next = moved_within(bound);
-      if (overfull) break;
-      if (next < 0) {
-        step[tid].d2 = list_.max_displacement2(particles_.position, s.first, s.last);
-        barrier.wait(in.spin);
-        double d2 = 0.0;
-        for (int q = 0; q < threads; ++q) d2 = std::max(d2, step[q].d2);
-        if (!(d2 <= rebuild_distance2)) {
-          next = 1;  // a rebuild is due: that step runs outside the team
-          break;
-        }
-        bound = std::sqrt(d2), next = 0;
-      }
-      if (k >= steps || step[0].stop) break;
-    }
-    marks[2 * tid + 1] = SpinGauge::Mark::now();
-    if (tid == 0) {
-      done = k, moved = next, too_many_partners = overfull;
-      displacement_bound_ = bound;
-    }
-  }
-  for (int q = 0; q < threads; ++q) spin_gauge_.add(marks[2 * q], marks[2 * q + 1]);
-  // The clock as the steps one by one would advance it (before the step that failed).
-  for (std::int64_t k = 0; k + 1 < done; ++k) time_ += dt;
-  steps_ += done - 1;
-  finish_sweep(too_many_partners);
-  time_ += dt;
-  ++steps_;
-  return done;
 }
 
 void DemSystem::run(std::int64_t n) {
@@ -637,5 +517,8 @@ void DemSystem::run(std::int64_t n) {
     if (stopping) break;
   }
 }
+
+// run_team (dem_team.cpp) runs whole steps.
+template void DemSystem::sweep_thread<2, true>(SweepThread&, const SweepInput&, TeamBarrier&);
 
 }  // namespace pebsim::dem

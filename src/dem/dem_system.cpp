@@ -264,7 +264,7 @@ bool DemSystem::update_neighbors(int moved) {
   bool due = moved != 0;
   if (moved < 0) {
     const double d2 = list_.max_displacement2(particles_.position);
-    due = !(d2 <= list_.rebuild_distance2());
+    due = list_.rebuild_due(d2);
     if (!due) displacement_bound_ = std::sqrt(d2);
   }
   if (!rebuild_every_step_ && !due) return false;

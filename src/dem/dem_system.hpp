@@ -11,6 +11,7 @@
 #include <istream>
 #include <limits>
 #include <ostream>
+#include <utility>
 #include <vector>
 
 #include "dem/contact_law.hpp"
@@ -18,6 +19,7 @@
 #include "dem/pair_kernel.hpp"
 #include "dem/particle_set.hpp"
 #include "dem/team_barrier.hpp"
+#include "dem/threads.hpp"
 #include "geometry/cavity.hpp"
 
 namespace pebsim::dem {
@@ -200,10 +202,22 @@ class DemSystem {
 
   /// Rebuild the neighbour list every step (for tests of history transfer).
   void set_rebuild_every_step(bool on) { rebuild_every_step_ = on; }
+  /// Fixed shares of the work per thread (summing to 1) instead of the measured speeds
+  /// (ThreadSpeeds), from the next list build on; empty: measured again. For tests and
+  /// benchmarks: no number of the results depends on the split.
+  void set_thread_shares(std::vector<double> shares) { thread_speeds_.fix(std::move(shares)); }
+  /// The steps run in a team region (run_team) so far, of steps(): the rest ran one region each.
+  std::int64_t team_steps() const { return team_steps_; }
 
  private:
   static constexpr int max_wall_contacts = 4;
   static constexpr std::uint32_t max_partners = 128;  // list partners of one pebble (dense: ~4-8)
+  /// One contribution of a pair to a pebble of a deferred zone, added after the sweep's middle
+  /// barrier: f += force, t += torque.
+  struct ZoneAdd {
+    std::uint32_t pebble;
+    Vec3 force, torque;
+  };
 
   /// `moved`: whether some pebble moved past the list's skin (1), not (0), or unknown (-1);
   /// `initialised`: the caller already set force = gravity + external and torque = 0.
@@ -212,14 +226,20 @@ class DemSystem {
   struct SweepThread {
     int tid = 0;
     std::size_t first = 0, last = 0;  ///< its pebbles
-    /// [first, deferred_end): partners of earlier threads' pebbles, complete only after those.
+    /// [first, deferred_end): its deferred zone, partners of earlier threads' pebbles, complete
+    /// only after those.
     std::size_t deferred_end = 0;
-    Vec3 *f = nullptr, *t = nullptr;    ///< forces and torques of all pebbles (its own in place)
-    Vec3 *fb = nullptr, *tb = nullptr;  ///< its buffer for later threads' pebbles (last: none)
-    Vec3 wall_sum;                      ///< force of the walls on its pebbles
-    double vmax2 = 0.0;                 ///< largest v^2 of its kicks
-    std::size_t kicked = 0;             ///< its pebbles before this one are kicked
-    KickInput kick;                     ///< for the vector kick (target scalar: none)
+    /// [tail_first, last): its pebbles with partners of later threads.
+    std::size_t tail_first = 0;
+    Vec3 *f = nullptr, *t = nullptr;  ///< forces and torques of all pebbles (its own in place)
+    /// Its contributions to pebbles of deferred zones (its own and later threads'), in its order
+    /// (zone_logs_[tid]); `logged` of them so far.
+    ZoneAdd* log = nullptr;
+    std::size_t logged = 0;
+    Vec3 wall_sum;           ///< force of the walls on its pebbles
+    double vmax2 = 0.0;      ///< largest v^2 of its kicks
+    std::size_t kicked = 0;  ///< its pebbles before this one are kicked
+    KickInput kick;          ///< for the vector kick (target scalar: none)
     bool too_many_partners = false;
   };
 
@@ -240,6 +260,10 @@ class DemSystem {
   /// for the other threads before it adds and kicks its deferred pebbles.
   template <int half_kicks, bool drift>
   void sweep_thread(SweepThread& s, const SweepInput& in, TeamBarrier& barrier);
+  /// The rest of a sweep of more than one thread, after its middle barrier: the deferred zone's
+  /// pebbles get what every thread logged for them (add_deferred), their walls and their kick.
+  template <int half_kicks, bool drift>
+  void finish_deferred(SweepThread& s, const SweepInput& in);
   /// The serial end of a sweep: fails on a pebble with too many partners; the wall force.
   void finish_sweep(bool too_many_partners);
   /// Up to `steps` whole steps (a sweep with the closing and opening kicks each) in one
@@ -273,9 +297,12 @@ class DemSystem {
   /// in whole runs of eight pebbles but at the end of its pebbles, keeping the largest v^2.
   template <int half_kicks, bool drift>
   void kick_block(SweepThread& s, std::size_t i1);
-  /// Adds to the thread's deferred pebbles what earlier threads buffered for them, in thread
-  /// order, and clears those buffers.
-  void add_deferred(const SweepThread& s);
+  /// Adds a block's pairs (evaluated into `pairs`) as accumulate_pairs does, but logs the
+  /// contributions to pebbles of deferred zones (the thread's own and later threads') instead.
+  void log_pairs(SweepThread& s, const PairBlock& pairs, bool uniform, Vec3* history);
+  /// Adds to the thread's deferred pebbles what every thread logged for them, in thread order
+  /// (so in the order of the pairs' lower pebbles, the list's order).
+  void add_deferred(SweepThread& s);
   /// `half_kicks` half kicks of the velocities of pebbles [first, last), then with `drift` the
   /// drift and the body forces; returns the largest v^2 of the drift (infinite on NaN). With
   /// `vector` (kick_input) whole vectors of pebbles by kick_vectors, the rest by kick_scalar:
@@ -297,8 +324,11 @@ class DemSystem {
   int advance_displacement_bound(double vmax2);
   /// `moved` for a displacement bound `bound`: 0 when it is safely below skin / 2, else -1.
   int moved_within(double bound) const;
-  /// split_ and foreign_end_ for the current list and `threads`.
+  /// split_ (with the shares of thread_speeds_), foreign_end_, tail_first_ and the zone logs'
+  /// sizes for the current list and `threads`.
   void find_foreign_ends(int threads);
+  /// One past the deferred zone of thread `tid` (valid foreign_end_ and split_).
+  std::size_t deferred_end_of(int tid) const;
   /// The pebbles [first, last) of thread `tid` of `threads`: split_ when it is for the current
   /// list, else equal blocks.
   std::pair<std::size_t, std::size_t> thread_block(int threads, int tid) const;
@@ -343,7 +373,16 @@ class DemSystem {
   std::vector<int> wall_feature_;        // max_wall_contacts slots per pebble, -1 = free
   std::vector<Vec3> wall_history_;       // tangential history per slot
   std::vector<std::uint8_t> near_wall_;  // within radius + skin of a wall at the last list build
-  std::vector<Vec3> force_buffer_, torque_buffer_;  // per thread but the last: to later threads
+  // Per thread: its contributions to the pebbles of deferred zones, in its sweep's order, sized
+  // per list build for every listed pair that can contribute (so no allocation in the sweep).
+  struct ZoneLog {
+    std::vector<ZoneAdd> adds;
+    std::size_t size = 0;  // written this sweep
+  };
+  std::vector<ZoneLog> zone_logs_;
+  std::vector<std::size_t> tail_first_;  // per thread: SweepThread::tail_first
+  std::vector<double> split_work_;       // per thread: its block's work (work_split's units)
+  ThreadSpeeds thread_speeds_;
   // Per thread: one past the farthest partner of its pebbles (at least its own end); the pebbles
   // of later threads below it get contributions from it. Valid for the key {builds, threads, n}.
   std::vector<std::size_t> foreign_end_;
@@ -361,6 +400,7 @@ class DemSystem {
   std::vector<double> drag_shrink_;
   double time_ = 0.0;
   std::int64_t steps_ = 0;
+  std::int64_t team_steps_ = 0;
   bool forces_valid_ = false;
   bool has_external_ = true;  // some external force is nonzero (set by run())
   // No pebble moved farther than this since the last list build [m] (infinite: unknown).

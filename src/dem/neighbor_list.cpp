@@ -13,59 +13,19 @@
 
 namespace pebsim::dem {
 
-std::vector<std::size_t> work_split(const NeighborList& list, const std::vector<double>& radius,
-                                    int threads) {
-  const std::size_t n = radius.size(), t = static_cast<std::size_t>(threads);
-  std::vector<std::size_t> split(t + 1, n);
-  split[0] = 0;
-  if (threads == 1 || list.reference().size() != n || list.pebble_count() != n) {
-    for (std::size_t q = 1; q < t; ++q) split[q] = n * q / t;
-    return split;
-  }
-  const std::uint32_t* off = list.offsets().data();
-  const std::uint32_t* nbr = list.partners().data();
-  const Vec3* x = list.reference().data();
-  std::vector<std::uint64_t> work(n);
-  std::uint64_t total = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint64_t touching = 0;
-    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-      const double reach = radius[i] + radius[nbr[k]];
-      touching += norm2(x[i] - x[nbr[k]]) < reach * reach ? 1 : 0;
-    }
-    work[i] = 10 + (off[i + 1] - off[i]) + 15 * touching;
-    total += work[i];
-  }
-  std::uint64_t done = 0;
-  std::size_t q = 1;
-  for (std::size_t i = 0; i < n && q < t; ++i) {
-    done += work[i];
-    while (q < t && done * t >= total * q) split[q++] = i + 1;
-  }
-  return split;
-}
-
-int team_size(std::size_t n) {
-  if (n < parallel_threshold) return 1;
-  if (omp_get_dynamic()) omp_set_dynamic(0);
-  return std::max(1, std::min(omp_get_max_threads(), omp_get_thread_limit()));
-}
-
 double NeighborList::max_displacement2(const std::vector<Vec3>& position) const {
   constexpr double unknown = std::numeric_limits<double>::infinity();
   if (reference_.size() != position.size()) return unknown;
   const std::size_t n = position.size();
-  double d2max = 0.0;
-  int bad = 0;
-  // clang-format off
-#pragma omp parallel for schedule(static) reduction(max : d2max) reduction(| : bad) if (n >= parallel_threshold)
-  // clang-format on
-  for (std::size_t i = 0; i < n; ++i) {
-    const double d2 = norm2(position[i] - reference_[i]);
-    d2max = std::max(d2max, d2);
-    bad |= std::isnan(d2) ? 1 : 0;  // std::max drops NaN: a NaN position counts as moved
+  const int threads = team_size(n);
+  double d2max = 0.0;  // infinite (the max of the blocks) when a position is NaN
+#pragma omp parallel num_threads(threads) reduction(max : d2max)
+  {
+    const std::size_t t = static_cast<std::size_t>(threads);
+    const std::size_t tid = static_cast<std::size_t>(omp_get_thread_num());
+    d2max = max_displacement2(position, n * tid / t, n * (tid + 1) / t);
   }
-  return bad ? unknown : d2max;
+  return d2max;
 }
 
 double NeighborList::max_displacement2(const std::vector<Vec3>& position, std::size_t first,
@@ -75,7 +35,7 @@ double NeighborList::max_displacement2(const std::vector<Vec3>& position, std::s
   for (std::size_t i = first; i < last; ++i) {
     const double d2 = norm2(position[i] - reference_[i]);
     d2max = std::max(d2max, d2);
-    bad |= std::isnan(d2) ? 1 : 0;
+    bad |= std::isnan(d2) ? 1 : 0;  // std::max drops NaN: a NaN position counts as moved
   }
   return bad ? std::numeric_limits<double>::infinity() : d2max;
 }

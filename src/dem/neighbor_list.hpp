@@ -12,31 +12,9 @@
 #include <vector>
 
 #include "core/vec3.hpp"
+#include "dem/threads.hpp"
 
 namespace pebsim::dem {
-
-/// Below this many pebbles the engine runs on one thread: thread start-up and barriers would cost
-/// more than they save (and oversubscribed machines stall on them).
-inline constexpr std::size_t parallel_threshold = 2000;
-
-/// The team of the engine's parallel regions for n pebbles: 1 below parallel_threshold, else all
-/// the threads OpenMP allows (omp_get_max_threads, at most OMP_THREAD_LIMIT). Switches OpenMP's
-/// dynamic adjustment off, so that every region gets exactly that team: the sweep gives each
-/// thread its own block of pebbles, and OMP_DYNAMIC=true would shrink teams by the load average.
-int team_size(std::size_t n);
-
-class NeighborList;
-
-/// Contiguous blocks of pebbles of about equal work for `threads` threads: thread q takes
-/// [split[q], split[q + 1]) (split[0] = 0, split[threads] = n). A pebble's work is
-/// 10 + its listed pairs + 15 x those that touched at the list's build (the DEM sweep's cost on
-/// case 1's fill, fitted per step: ~14 ns a pebble, ~1.4 ns a listed pair, ~21 ns a touching
-/// one), so the dense and the loose parts of a bed (a packed bed above a floating fill) share the
-/// threads evenly. A function of the list alone (its build positions, which a checkpoint
-/// restores), so a restarted run splits as the first one did. Equal blocks when the list is not
-/// built for these `radius.size()` pebbles.
-std::vector<std::size_t> work_split(const NeighborList& list, const std::vector<double>& radius,
-                                    int threads);
 
 class NeighborList {
  public:
@@ -54,6 +32,9 @@ class NeighborList {
                            std::size_t last) const;
   /// The squared displacement beyond which a rebuild is due.
   double rebuild_distance2() const { return 0.25 * skin_ * skin_; }
+  /// Whether a largest squared displacement `d2` (max_displacement2) makes a rebuild due (NaN:
+  /// yes); when not, sqrt(d2) bounds every displacement since the build.
+  bool rebuild_due(double d2) const { return !(d2 <= rebuild_distance2()); }
   /// Rebuilds from the current positions, keeping the history of pairs that remain. Throws
   /// pebsim::Interrupted on a stop request (SIGINT/SIGTERM), leaving the list empty (never built).
   void build(const std::vector<Vec3>& position, const std::vector<double>& radius);

@@ -290,8 +290,7 @@ void WallBlockKernel(const WallInput& in, WallBlock& out) {
     Walls<false>(in, out);
 }
 
-void AccumulateKernel(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t, std::size_t own_end,
-                      Vec3* fb, Vec3* tb, Vec3* history) {
+void AccumulateKernel(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t, Vec3* history) {
   // The additions of the scalar loop, in its order (list order).
   const double* torque_j = uniform ? pairs.torque_i : pairs.torque_j;
   for (std::uint32_t q = 0; q < pairs.touching; ++q) {
@@ -304,10 +303,8 @@ void AccumulateKernel(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t, st
     history[pairs.pair[q]] = Vec3{h[0], h[1], h[2]};
     f[i] += Vec3{force[0], force[1], force[2]};
     t[i] -= Vec3{ti[0], ti[1], ti[2]};
-    Vec3* fj = j < own_end ? f : fb;
-    Vec3* tq = j < own_end ? t : tb;
-    fj[j] -= Vec3{force[0], force[1], force[2]};
-    tq[j] -= Vec3{tj[0], tj[1], tj[2]};
+    f[j] -= Vec3{force[0], force[1], force[2]};
+    t[j] -= Vec3{tj[0], tj[1], tj[2]};
   }
 }
 
@@ -491,9 +488,8 @@ void evaluate_wall_block(const WallInput& in, WallBlock& out) {
   kernels_for(in.target).wall(in, out);
 }
 
-void accumulate_pairs(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t, std::size_t own_end,
-                      Vec3* fb, Vec3* tb, Vec3* history) {
-  kernels_for(pairs.target).accumulate(pairs, uniform, f, t, own_end, fb, tb, history);
+void accumulate_pairs(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t, Vec3* history) {
+  kernels_for(pairs.target).accumulate(pairs, uniform, f, t, history);
 }
 
 KickResult kick_vectors(const KickInput& in, int half_kicks, bool drift, std::size_t first,

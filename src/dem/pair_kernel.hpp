@@ -177,10 +177,8 @@ void evaluate_pair_block(const PairInput& in, std::size_t first_pebble, std::siz
 
 /// Adds the results of a block's touching pairs to the forces f and torques t of both pebbles,
 /// pair by pair in list order as the scalar loop does, and stores their updated histories.
-/// Partners j >= own_end (another thread's pebbles) add to fb and tb instead. `uniform` as in
-/// PairInput.
-void accumulate_pairs(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t, std::size_t own_end,
-                      Vec3* fb, Vec3* tb, Vec3* history);
+/// `uniform` as in PairInput.
+void accumulate_pairs(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t, Vec3* history);
 
 /// Evaluates the wall contacts of `out` into its results (the law of ContactLaw::evaluate with
 /// R* = R_i, m* = m_i; same numbers as DemSystem's scalar wall loop), on `in.target`.

@@ -229,33 +229,80 @@ TEST(DemSystem, NeighbourListIsValidAfterEveryStep) {
   EXPECT_GT(closest, 0.8);       // and some rebuilds came only just in time
 }
 
-TEST(DemSystem, OneAndTwoThreadsGiveTheSamePhysics) {
-  // Two threads split the pebbles; pairs across the split add to the other thread's pebbles
-  // through a buffer. Only the summation order differs from one thread: agreement to rounding.
-  DemSystem settled = falling_bed();
-  settled.run(4000);  // a packed bed at the floor, with contacts across the split
-  ASSERT_GT(settled.contact_stats().pair_contacts, 1000);
-  std::stringstream state;
-  settled.write_state(state);
+namespace {
+// The bed of falling_bed on `target`, from `state` (empty: the start) run `steps` steps on
+// `threads` threads with the work split in `shares` (empty: the measured speeds').
+ParticleSet run_split(const std::string& state, SimdTarget target, int threads,
+                      const std::vector<double>& shares, std::int64_t steps) {
+  geometry::Cavity cavity(geometry::WallProfile({{0.6, 0.0}, {0.6, 2.0}}),
+                          geometry::HorizontalPlane{0.0, true}, std::nullopt,
+                          geometry::ActiveCore{});
+  DemSettings settings = pebsim::testing::paper_settings(0.5, 0.3);
+  settings.simd = target;
+  DemSystem sys(cavity, settings);
+  std::mt19937_64 rng(5);
+  sys.add(insert_lattice(cavity, {0.035, 1.9, 1.0}, 2500, PebbleSpec{}, rng, 0));
+  if (!state.empty()) {
+    std::stringstream in(state);
+    sys.read_state(in);
+  }
   const int saved = omp_get_max_threads();
-  std::vector<ParticleSet> result;
+  omp_set_num_threads(threads);
+  sys.set_thread_shares(shares);
+  sys.run(steps);
+  omp_set_num_threads(saved);
+  return sys.particles();
+}
+
+int differing_bits(const ParticleSet& a, const ParticleSet& b) {
+  int differing = 0;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    for (const auto& v :
+         {&ParticleSet::position, &ParticleSet::velocity, &ParticleSet::angular_velocity,
+          &ParticleSet::force, &ParticleSet::torque})
+      differing += !same_bits((a.*v)[i].x, (b.*v)[i].x) + !same_bits((a.*v)[i].y, (b.*v)[i].y) +
+                   !same_bits((a.*v)[i].z, (b.*v)[i].z);
+  return differing;
+}
+}  // namespace
+
+TEST(DemSystem, EveryThreadCountAndSplitGivesTheSameBits) {
+  // Each thread logs what its pairs add to the pebbles of deferred zones, and those pebbles add
+  // the logs in thread order: every pebble sums its pairs in list order, whatever the split. So
+  // one thread, two, three and four, and uneven splits, give the same bits, on the vector
+  // kernel and on the scalar loop; in the fall (fast, many list builds) and in the packed bed.
+  DemSystem settled = falling_bed();
+  settled.run(4000);  // a packed bed at the floor, with contacts across every split
+  ASSERT_GT(settled.contact_stats().pair_contacts, 1000);
+  std::stringstream packed;
+  settled.write_state(packed);
+  const std::vector<std::pair<int, std::vector<double>>> splits = {
+      {2, {}}, {3, {}}, {4, {}}, {2, {0.1, 0.9}}, {2, {0.8, 0.2}}, {3, {0.6, 0.05, 0.35}}};
+  for (const SimdTarget target : {SimdTarget::automatic, SimdTarget::scalar})
+    for (const std::string& state : {std::string{}, packed.str()}) {
+      const std::int64_t steps = state.empty() ? 1500 : 300;
+      const ParticleSet one = run_split(state, target, 1, {}, steps);
+      for (const auto& [threads, shares] : splits)
+        EXPECT_EQ(differing_bits(one, run_split(state, target, threads, shares, steps)), 0)
+            << threads << " threads, " << shares.size() << " shares, "
+            << simd_target_name(resolve_simd_target(target)) << (state.empty() ? ", fall" : "");
+    }
+}
+
+TEST(DemSystem, StepsBetweenListBuildsRunInOneParallelRegion) {
+  // run_team: on two threads most steps run in the team's region; on one, none does.
+  const int saved = omp_get_max_threads();
   for (int threads : {1, 2}) {
     omp_set_num_threads(threads);
     DemSystem sys = falling_bed();
-    state.seekg(0);
-    sys.read_state(state);
-    sys.run(50);
-    result.push_back(sys.particles());
+    sys.run(1000);
+    if (threads == 1)
+      EXPECT_EQ(sys.team_steps(), 0);
+    else
+      EXPECT_GT(sys.team_steps(), 800)
+          << "of " << sys.steps() << " steps, in " << sys.neighbors().builds() << " list builds";
   }
   omp_set_num_threads(saved);
-  double worst_force = 0.0, worst_position = 0.0, scale = 0.0;
-  for (std::size_t i = 0; i < result[0].size(); ++i) {
-    worst_force = std::max(worst_force, norm(result[0].force[i] - result[1].force[i]));
-    worst_position = std::max(worst_position, norm(result[0].position[i] - result[1].position[i]));
-    scale = std::max(scale, norm(result[0].force[i]));
-  }
-  EXPECT_LT(worst_force, 1e-7 * scale);
-  EXPECT_LT(worst_position, 1e-12);
 }
 
 namespace {
@@ -351,9 +398,8 @@ TEST(DemSystem, AddedMassSlowsTheAccelerationOfAFloatingPebble) {
 }
 
 TEST(DemSystem, RestartOnTwoThreadsContinuesBitForBit) {
-  // The threads' split of the pebbles follows the work of the list (work_split), which the
-  // checkpoint restores with the list: a run restarted on two threads splits, hence adds, as the
-  // uninterrupted one.
+  // The split after the restart follows speeds measured afresh, and the sums do not depend on
+  // it: a run restarted on two threads continues as the uninterrupted one.
   const int saved = omp_get_max_threads();
   omp_set_num_threads(2);
   DemSystem a = falling_bed();
@@ -397,4 +443,53 @@ TEST(WorkSplit, GivesTheDensePartOfABedFewerPebbles) {
   // A list not built for these pebbles: equal blocks.
   const std::vector<double> more(x.size() + 10, r);
   EXPECT_EQ(work_split(list, more, 2)[1], more.size() / 2);
+  // Shares: a quarter of the work, then three quarters; and the blocks' work reported.
+  std::vector<double> work;
+  const std::vector<std::size_t> uneven = work_split(list, radius, 2, {0.25, 0.75}, &work);
+  ASSERT_EQ(work.size(), 2u);
+  EXPECT_NEAR(work[0] / (work[0] + work[1]), 0.25, 0.01);
+  EXPECT_LT(uneven[1], split[1]);
+  std::vector<double> even;
+  work_split(list, radius, 2, {}, &even);
+  EXPECT_NEAR(even[0] / (even[0] + even[1]), 0.5, 0.01);
+}
+
+TEST(ThreadSpeeds, GivesTheFasterThreadMoreWorkAndFollowsAChange) {
+  ThreadSpeeds speeds;
+  speeds.prepare(2);
+  // Nothing measured yet: equal shares.
+  EXPECT_EQ(speeds.next_shares(2), (std::vector<double>{0.5, 0.5}));
+  // Thread 1 got through the same work in twice the time (its core shared with another
+  // process): half its speed. Averaged with the equal start, then followed.
+  speeds.record(0, 100.0, 1.0);
+  speeds.record(1, 100.0, 2.0);
+  std::vector<double> s = speeds.next_shares(2);
+  EXPECT_NEAR(s[0], 0.5 * 0.5 + 0.5 * 2.0 / 3.0, 1e-12);
+  for (int k = 0; k < 20; ++k) {
+    speeds.record(0, 100.0, 1.0);
+    speeds.record(1, 100.0, 2.0);
+    s = speeds.next_shares(2);
+  }
+  EXPECT_NEAR(s[0], 2.0 / 3.0, 1e-6);
+  EXPECT_NEAR(s[0] + s[1], 1.0, 1e-12);
+  // The core became free again: back to equal shares within a few list builds.
+  for (int k = 0; k < 8; ++k) {
+    speeds.record(0, 100.0, 1.0);
+    speeds.record(1, 100.0, 1.0);
+    s = speeds.next_shares(2);
+  }
+  EXPECT_NEAR(s[0], 0.5, 0.01);
+  // A thread not measured (no time): the speeds stay as they were.
+  speeds.record(0, 100.0, 1.0);
+  EXPECT_NEAR(speeds.next_shares(2)[0], s[0], 1e-12);
+  // A thread that hardly ran still gets a fifth of an equal share, so it is measured again.
+  for (int k = 0; k < 30; ++k) {
+    speeds.record(0, 100.0, 1.0);
+    speeds.record(1, 100.0, 1e6);
+    s = speeds.next_shares(2);
+  }
+  EXPECT_NEAR(s[1], 0.1 / 1.1, 2e-3);  // (1, 0.1) normalised
+  // Fixed shares win over the measured ones.
+  speeds.fix({0.3, 0.7});
+  EXPECT_EQ(speeds.next_shares(2), (std::vector<double>{0.3, 0.7}));
 }

@@ -248,7 +248,7 @@ double random_eps(std::mt19937_64& rng) {
 // reference's sums in list order.
 void compare_pair_blocks(SimdTarget target, const RandomPebbles& p, bool alike,
                          const ContactLaw& law, const LawOption& option, Regimes& regimes) {
-  const std::size_t n = p.size(), own_end = 30;  // pebbles from 30 on: another thread's
+  const std::size_t n = p.size();
   // One in five touching pairs starts at the edge of sliding.
   std::vector<Vec3> start = p.history;
   std::mt19937_64 rng(5);
@@ -259,7 +259,7 @@ void compare_pair_blocks(SimdTarget target, const RandomPebbles& p, bool alike,
         start[k] = near_coulomb_limit(law, pair_kinematics(p.body(i), p.body(j)), random_eps(rng));
     }
   std::vector<Vec3> hist = start;
-  std::vector<Vec3> f(n), t(n), fb(n), tb(n), f_ref(n), t_ref(n), fb_ref(n), tb_ref(n);
+  std::vector<Vec3> f(n), t(n), f_ref(n), t_ref(n);
   PairInput in;
   in.position = p.x.data(), in.velocity = p.v.data(), in.angular_velocity = p.w.data();
   in.radius = p.r.data(), in.mass = p.m.data(), in.pebbles = n;
@@ -301,19 +301,18 @@ void compare_pair_blocks(SimdTarget target, const RandomPebbles& p, bool alike,
         differing += same_vec(at(block->history), c.history) ? 0 : 1;
         f_ref[i] += c.force;
         t_ref[i] += c.torque_i;
-        (j < own_end ? f_ref : fb_ref)[j] -= c.force;
-        (j < own_end ? t_ref : tb_ref)[j] += c.torque_j;
+        f_ref[j] -= c.force;
+        t_ref[j] += c.torque_j;
         ++q;
       }
     EXPECT_EQ(q, block->touching) << option.name;
-    accumulate_pairs(*block, alike, f.data(), t.data(), own_end, fb.data(), tb.data(), hist.data());
+    accumulate_pairs(*block, alike, f.data(), t.data(), hist.data());
   }
   EXPECT_EQ(differing, 0) << option.name;
   EXPECT_EQ(lost, 0) << option.name << ": separated pairs keep no history";
   int sums = 0;
   for (std::size_t i = 0; i < n; ++i)
-    sums += (same_vec(f[i], f_ref[i]) ? 0 : 1) + (same_vec(t[i], t_ref[i]) ? 0 : 1) +
-            (same_vec(fb[i], fb_ref[i]) ? 0 : 1) + (same_vec(tb[i], tb_ref[i]) ? 0 : 1);
+    sums += (same_vec(f[i], f_ref[i]) ? 0 : 1) + (same_vec(t[i], t_ref[i]) ? 0 : 1);
   EXPECT_EQ(sums, 0) << option.name;
 }
 

@@ -1,0 +1,64 @@
+#pragma once
+/// The DEM's threads: how many (team_size), and which pebbles each one sweeps (work_split, from
+/// the estimated work of the list and the measured speed of each thread, ThreadSpeeds).
+/// docs/dem.md, "Deterministic threading".
+#include <cstddef>
+#include <vector>
+
+namespace pebsim::dem {
+
+/// Below this many pebbles the engine runs on one thread: thread start-up and barriers would cost
+/// more than they save (and oversubscribed machines stall on them).
+inline constexpr std::size_t parallel_threshold = 2000;
+
+/// The team of the engine's parallel regions for n pebbles: 1 below parallel_threshold, else all
+/// the threads OpenMP allows (omp_get_max_threads, at most OMP_THREAD_LIMIT). Switches OpenMP's
+/// dynamic adjustment off, so that every region gets exactly that team: the sweep gives each
+/// thread its own block of pebbles, and OMP_DYNAMIC=true would shrink teams by the load average.
+int team_size(std::size_t n);
+
+class NeighborList;
+
+/// Contiguous blocks of pebbles for `threads` threads: thread q takes [split[q], split[q + 1])
+/// (split[0] = 0, split[threads] = n) and about `shares[q]` of the work (empty: equal shares).
+/// A pebble's work is 10 + its listed pairs + 15 x those that touched at the list's build (the DEM
+/// sweep's cost on case 1's fill, fitted per step: ~14 ns a pebble, ~1.4 ns a listed pair, ~21 ns
+/// a touching one), so the dense and the loose parts of a bed (a packed bed above a floating
+/// fill) share the threads evenly. Equal blocks when the list is not built for these
+/// `radius.size()` pebbles. With `work` set, it receives each block's work (in those units).
+std::vector<std::size_t> work_split(const NeighborList& list, const std::vector<double>& radius,
+                                    int threads, const std::vector<double>& shares = {},
+                                    std::vector<double>* work = nullptr);
+
+/// How fast each thread of the team has been getting through the sweep's work, so that the next
+/// split gives each its share of the work in proportion: work that follows the cores that
+/// actually run (a thread that shares its core with another process, or a vCPU the host slows,
+/// gets less). The sweep adds in an order that does not depend on the split, so the shares change
+/// the time a run takes and no number of its results.
+class ThreadSpeeds {
+ public:
+  /// Sizes the tallies for a team of `threads` (serially, before the region).
+  void prepare(int threads);
+  /// Thread `tid` got through `work` units in `seconds` (each thread writes only its own tally).
+  void record(int tid, double work, double seconds) {
+    tally_[static_cast<std::size_t>(tid)].work += work;
+    tally_[static_cast<std::size_t>(tid)].seconds += seconds;
+  }
+  /// The shares of the next split for `threads` threads (summing to 1): the speeds measured
+  /// since the last call, averaged with the earlier ones (half weight each time, so a core that
+  /// became busy or free is followed within a few list builds), each at least a fifth of an
+  /// equal share; equal shares until every thread has been measured. Clears the tallies.
+  std::vector<double> next_shares(int threads);
+  /// Fixed shares instead of the measured ones (tests, benchmarks); empty: measured again.
+  void fix(std::vector<double> shares) { fixed_ = std::move(shares); }
+
+ private:
+  struct alignas(64) Tally {  // one cache line per thread
+    double work = 0.0, seconds = 0.0;
+  };
+  std::vector<Tally> tally_;
+  std::vector<double> speed_;  // relative speeds, summing to 1 (empty: none measured)
+  std::vector<double> fixed_;
+};
+
+}  // namespace pebsim::dem
