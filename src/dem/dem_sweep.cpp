@@ -108,8 +108,13 @@ void DemSystem::find_foreign_ends(int threads) {
   const std::uint32_t* off = list_.offsets().data();
   const std::uint32_t* nbr = list_.partners().data();
   const std::size_t gap = list_.max_partner_gap();
-  split_ = work_split(list_, particles_.radius, threads, thread_speeds_.next_shares(threads),
-                      &split_work_);
+  // The work estimate is the list's; the shares follow the speeds measured since the last split.
+  const std::array<std::int64_t, 2> work_key{list_.builds(), static_cast<std::int64_t>(n)};
+  if (pebble_work_key_ != work_key) {
+    pebble_work_ = pebble_work(list_, particles_.radius);
+    pebble_work_key_ = work_key;
+  }
+  split_ = work_split(pebble_work_, threads, thread_speeds_.next_shares(threads), &split_work_);
   foreign_end_.assign(threads, 0);
   tail_first_.assign(threads, 0);
   for (int q = 0; q < threads; ++q) {
@@ -151,8 +156,10 @@ int DemSystem::prepare_sweep(int moved) {
   if (update_neighbors(moved) || !forces_valid_) alike_ = all_alike();
   const std::size_t n = particles_.size();
   const int threads = team_size(n);
+  // A new split at every list build, and between builds once the threads' speeds are measured.
   if (foreign_key_ !=
-      std::array<std::int64_t, 3>{list_.builds(), threads, static_cast<std::int64_t>(n)})
+          std::array<std::int64_t, 3>{list_.builds(), threads, static_cast<std::int64_t>(n)} ||
+      (threads > 1 && thread_speeds_.resplit_due()))
     find_foreign_ends(threads);
   // Each thread adds straight into its own pebbles' force and torque but those of deferred
   // zones, whose contributions it logs (zone_logs_).

@@ -325,7 +325,8 @@ class DemSystem {
   /// `moved` for a displacement bound `bound`: 0 when it is safely below skin / 2, else -1.
   int moved_within(double bound) const;
   /// split_ (with the shares of thread_speeds_), foreign_end_, tail_first_ and the zone logs'
-  /// sizes for the current list and `threads`.
+  /// sizes for the current list and `threads`: at every list build, and between builds when
+  /// ThreadSpeeds::resplit_due.
   void find_foreign_ends(int threads);
   /// One past the deferred zone of thread `tid` (valid foreign_end_ and split_).
   std::size_t deferred_end_of(int tid) const;
@@ -380,8 +381,10 @@ class DemSystem {
     std::size_t size = 0;  // written this sweep
   };
   std::vector<ZoneLog> zone_logs_;
-  std::vector<std::size_t> tail_first_;  // per thread: SweepThread::tail_first
-  std::vector<double> split_work_;       // per thread: its block's work (work_split's units)
+  std::vector<std::size_t> tail_first_;     // per thread: SweepThread::tail_first
+  std::vector<double> split_work_;          // per thread: its block's work (work_split's units)
+  std::vector<std::uint64_t> pebble_work_;  // pebble_work of the list, for the key {builds, n}
+  std::array<std::int64_t, 2> pebble_work_key_{-1, 0};
   ThreadSpeeds thread_speeds_;
   // Per thread: one past the farthest partner of its pebbles (at least its own end); the pebbles
   // of later threads below it get contributions from it. Valid for the key {builds, threads, n}.

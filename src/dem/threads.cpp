@@ -16,11 +16,11 @@ int team_size(std::size_t n) {
   return std::max(1, std::min(omp_get_max_threads(), omp_get_thread_limit()));
 }
 
-namespace {
-// The estimated sweep work of each pebble (work_split's units).
 std::vector<std::uint64_t> pebble_work(const NeighborList& list,
                                        const std::vector<double>& radius) {
   const std::size_t n = radius.size();
+  if (list.reference().size() != n || list.pebble_count() != n)
+    return std::vector<std::uint64_t>(n, 10);
   const std::uint32_t* off = list.offsets().data();
   const std::uint32_t* nbr = list.partners().data();
   const Vec3* x = list.reference().data();
@@ -35,44 +35,41 @@ std::vector<std::uint64_t> pebble_work(const NeighborList& list,
   }
   return work;
 }
-}  // namespace
 
-std::vector<std::size_t> work_split(const NeighborList& list, const std::vector<double>& radius,
-                                    int threads, const std::vector<double>& shares,
+std::vector<std::size_t> work_split(const std::vector<std::uint64_t>& work, int threads,
+                                    const std::vector<double>& shares,
                                     std::vector<double>* work_of) {
-  const std::size_t n = radius.size(), t = static_cast<std::size_t>(threads);
+  const std::size_t n = work.size(), t = static_cast<std::size_t>(threads);
   std::vector<std::size_t> split(t + 1, n);
   split[0] = 0;
-  const bool built = list.reference().size() == n && list.pebble_count() == n;
-  if (threads == 1 || !built) {
-    for (std::size_t q = 1; q < t; ++q) split[q] = n * q / t;
-  } else {
-    const std::vector<std::uint64_t> work = pebble_work(list, radius);
-    const std::uint64_t total = std::accumulate(work.begin(), work.end(), std::uint64_t{0});
-    const bool equal = shares.size() != t;
-    double cumulative = equal ? 0.0 : shares[0];  // of thread q's block's end
-    std::uint64_t done = 0;
-    std::size_t q = 1;
-    for (std::size_t i = 0; i < n && q < t; ++i) {
-      done += work[i];
-      // Equal shares in integers (exact); others by their cumulative fraction.
-      while (q < t &&
-             (equal ? done * t >= total * q
-                    : static_cast<double>(done) >= cumulative * static_cast<double>(total))) {
-        split[q++] = i + 1;
-        if (!equal && q < t) cumulative += shares[q - 1];
-      }
+  const std::uint64_t total = std::accumulate(work.begin(), work.end(), std::uint64_t{0});
+  const bool equal = shares.size() != t;
+  double cumulative = equal ? 0.0 : shares[0];  // of thread q's block's end
+  std::uint64_t done = 0;
+  std::size_t q = 1;
+  for (std::size_t i = 0; i < n && q < t; ++i) {
+    done += work[i];
+    // Equal shares in integers (exact); others by their cumulative fraction.
+    while (q < t &&
+           (equal ? done * t >= total * q
+                  : static_cast<double>(done) >= cumulative * static_cast<double>(total))) {
+      split[q++] = i + 1;
+      if (!equal && q < t) cumulative += shares[q - 1];
     }
   }
   if (work_of) {
     work_of->assign(t, 0.0);
-    const std::vector<std::uint64_t> work =
-        built ? pebble_work(list, radius) : std::vector<std::uint64_t>(n, 10);
-    for (std::size_t q = 0; q < t; ++q)
-      for (std::size_t i = split[q]; i < split[q + 1]; ++i)
-        (*work_of)[q] += static_cast<double>(work[i]);
+    for (std::size_t b = 0; b < t; ++b)
+      for (std::size_t i = split[b]; i < split[b + 1]; ++i)
+        (*work_of)[b] += static_cast<double>(work[i]);
   }
   return split;
+}
+
+std::vector<std::size_t> work_split(const NeighborList& list, const std::vector<double>& radius,
+                                    int threads, const std::vector<double>& shares,
+                                    std::vector<double>* work_of) {
+  return work_split(pebble_work(list, radius), threads, shares, work_of);
 }
 
 void ThreadSpeeds::prepare(int threads) {

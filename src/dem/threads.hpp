@@ -3,6 +3,7 @@
 /// the estimated work of the list and the measured speed of each thread, ThreadSpeeds).
 /// docs/dem.md, "Deterministic threading".
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace pebsim::dem {
@@ -19,16 +20,23 @@ int team_size(std::size_t n);
 
 class NeighborList;
 
+/// The estimated sweep work of each of the `radius.size()` pebbles: 10 + its listed pairs + 15 x
+/// those that touched at the list's build (the DEM sweep's cost on case 1's fill, fitted per
+/// step: ~14 ns a pebble, ~1.4 ns a listed pair, ~21 ns a touching one), so the dense and the
+/// loose parts of a bed (a packed bed above a floating fill) share the threads evenly. 10 each
+/// when the list is not built for these pebbles.
+std::vector<std::uint64_t> pebble_work(const NeighborList& list, const std::vector<double>& radius);
+
 /// Contiguous blocks of pebbles for `threads` threads: thread q takes [split[q], split[q + 1])
-/// (split[0] = 0, split[threads] = n) and about `shares[q]` of the work (empty: equal shares).
-/// A pebble's work is 10 + its listed pairs + 15 x those that touched at the list's build (the DEM
-/// sweep's cost on case 1's fill, fitted per step: ~14 ns a pebble, ~1.4 ns a listed pair, ~21 ns
-/// a touching one), so the dense and the loose parts of a bed (a packed bed above a floating
-/// fill) share the threads evenly. Equal blocks when the list is not built for these
-/// `radius.size()` pebbles. With `work` set, it receives each block's work (in those units).
+/// (split[0] = 0, split[threads] = n) and about `shares[q]` of the `work` (pebble_work; empty
+/// shares: equal ones). With `work_of` set, it receives each block's work.
+std::vector<std::size_t> work_split(const std::vector<std::uint64_t>& work, int threads,
+                                    const std::vector<double>& shares = {},
+                                    std::vector<double>* work_of = nullptr);
+/// work_split of the pebble_work of `list`.
 std::vector<std::size_t> work_split(const NeighborList& list, const std::vector<double>& radius,
                                     int threads, const std::vector<double>& shares = {},
-                                    std::vector<double>* work = nullptr);
+                                    std::vector<double>* work_of = nullptr);
 
 /// How fast each thread of the team has been getting through the sweep's work, so that the next
 /// split gives each its share of the work in proportion: work that follows the cores that
@@ -49,6 +57,9 @@ class ThreadSpeeds {
   /// became busy or free is followed within a few list builds), each at least a fifth of an
   /// equal share; equal shares until every thread has been measured. Clears the tallies.
   std::vector<double> next_shares(int threads);
+  /// Whether enough has been measured for a new split without waiting for a list build (a
+  /// settled bed rebuilds rarely): 20 ms of a thread's sweeps.
+  bool resplit_due() const { return !tally_.empty() && tally_[0].seconds >= 0.02; }
   /// Fixed shares instead of the measured ones (tests, benchmarks); empty: measured again.
   void fix(std::vector<double> shares) { fixed_ = std::move(shares); }
 
