@@ -399,21 +399,32 @@ TEST(DemSystem, AddedMassSlowsTheAccelerationOfAFloatingPebble) {
 
 TEST(DemSystem, RestartOnTwoThreadsContinuesBitForBit) {
   // The split after the restart follows speeds measured afresh, and the sums do not depend on
-  // it: a run restarted on two threads continues as the uninterrupted one.
+  // it: a run checkpointed on two threads continues on one, two or three as the uninterrupted
+  // one.
   const int saved = omp_get_max_threads();
   omp_set_num_threads(2);
   DemSystem a = falling_bed();
   a.run(1600);
-  DemSystem c = restarted(falling_bed, 1000, 600);
-  omp_set_num_threads(saved);
+  DemSystem b = falling_bed();
+  b.run(1000);
+  std::stringstream state;
+  b.write_state(state);
   ASSERT_GT(a.neighbors().builds(), 2);
-  ASSERT_EQ(a.particles().size(), c.particles().size());
-  int differing = 0;
-  for (std::size_t i = 0; i < a.particles().size(); ++i) {
-    differing += !same_bits(a.particles().position[i].z, c.particles().position[i].z);
-    differing += !same_bits(a.particles().velocity[i].x, c.particles().velocity[i].x);
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    DemSystem c = falling_bed();
+    state.seekg(0);
+    c.read_state(state);
+    c.run(600);
+    ASSERT_EQ(a.particles().size(), c.particles().size());
+    int differing = 0;
+    for (std::size_t i = 0; i < a.particles().size(); ++i) {
+      differing += !same_bits(a.particles().position[i].z, c.particles().position[i].z);
+      differing += !same_bits(a.particles().velocity[i].x, c.particles().velocity[i].x);
+    }
+    EXPECT_EQ(differing, 0) << "restarted on " << threads << " threads";
   }
-  EXPECT_EQ(differing, 0);
+  omp_set_num_threads(saved);
 }
 
 TEST(WorkSplit, GivesTheDensePartOfABedFewerPebbles) {
