@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <numeric>
 
@@ -76,29 +77,51 @@ void ThreadSpeeds::prepare(int threads) {
   if (tally_.size() != static_cast<std::size_t>(threads)) tally_.assign(threads, Tally{});
 }
 
-std::vector<double> ThreadSpeeds::next_shares(int threads) {
-  const std::size_t t = static_cast<std::size_t>(threads);
-  if (fixed_.size() == t) return fixed_;
-  std::vector<double> speed(t, 0.0);
-  bool measured = tally_.size() == t;
+std::vector<double> ThreadSpeeds::blended(std::size_t t, bool& measured) const {
+  std::vector<double> speed =
+      speed_.size() == t ? speed_ : std::vector<double>(t, 1.0 / static_cast<double>(t));
+  std::vector<double> now(t, 0.0);
+  measured = tally_.size() == t;
   for (std::size_t q = 0; q < t && measured; ++q) {
     measured = tally_[q].seconds > 0.0 && tally_[q].work > 0.0;
-    if (measured) speed[q] = tally_[q].work / tally_[q].seconds;
+    if (measured) now[q] = tally_[q].work / tally_[q].seconds;
   }
-  tally_.assign(t, Tally{});
-  if (speed_.size() != t) speed_.assign(t, 1.0 / static_cast<double>(t));
   if (measured) {
-    const double sum = std::accumulate(speed.begin(), speed.end(), 0.0);
-    for (std::size_t q = 0; q < t; ++q) speed_[q] = 0.5 * speed_[q] + 0.5 * speed[q] / sum;
+    const double sum = std::accumulate(now.begin(), now.end(), 0.0);
+    for (std::size_t q = 0; q < t; ++q) speed[q] = 0.5 * speed[q] + 0.5 * now[q] / sum;
   }
+  return speed;
+}
+
+std::vector<double> ThreadSpeeds::shares_of(const std::vector<double>& speed) {
   // At least a fifth of an equal share each: one slow measurement (a thread descheduled for a
   // while) must not leave a thread without work, and hence without a measurement.
-  std::vector<double> shares(t);
-  const double floor = 0.2 / static_cast<double>(t);
-  for (std::size_t q = 0; q < t; ++q) shares[q] = std::max(speed_[q], floor);
+  std::vector<double> shares(speed.size());
+  const double floor = 0.2 / static_cast<double>(speed.size());
+  for (std::size_t q = 0; q < speed.size(); ++q) shares[q] = std::max(speed[q], floor);
   const double sum = std::accumulate(shares.begin(), shares.end(), 0.0);
   for (double& s : shares) s /= sum;
   return shares;
+}
+
+std::vector<double> ThreadSpeeds::next_shares(int threads) {
+  const std::size_t t = static_cast<std::size_t>(threads);
+  if (fixed_.size() == t) return fixed_;
+  bool measured = false;
+  speed_ = blended(t, measured);
+  tally_.assign(t, Tally{});
+  applied_ = shares_of(speed_);
+  return applied_;
+}
+
+bool ThreadSpeeds::resplit_due() const {
+  const std::size_t t = tally_.size();
+  if (t < 2 || fixed_.size() == t || applied_.size() != t || tally_[0].seconds < 0.05) return false;
+  bool measured = false;
+  const std::vector<double> next = shares_of(blended(t, measured));
+  for (std::size_t q = 0; q < t; ++q)
+    if (std::abs(next[q] - applied_[q]) > 0.02) return true;
+  return false;
 }
 
 }  // namespace pebsim::dem

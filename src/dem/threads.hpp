@@ -57,9 +57,10 @@ class ThreadSpeeds {
   /// became busy or free is followed within a few list builds), each at least a fifth of an
   /// equal share; equal shares until every thread has been measured. Clears the tallies.
   std::vector<double> next_shares(int threads);
-  /// Whether enough has been measured for a new split without waiting for a list build (a
-  /// settled bed rebuilds rarely): 20 ms of a thread's sweeps.
-  bool resplit_due() const { return !tally_.empty() && tally_[0].seconds >= 0.02; }
+  /// Whether to split anew without waiting for a list build (a settled bed rebuilds rarely):
+  /// after 50 ms of a thread's sweeps, when next_shares would move a share by more than 0.02
+  /// (a new split costs a serial pass, and the pebbles that change thread their cache lines).
+  bool resplit_due() const;
   /// Fixed shares instead of the measured ones (tests, benchmarks); empty: measured again.
   void fix(std::vector<double> shares) { fixed_ = std::move(shares); }
 
@@ -67,8 +68,14 @@ class ThreadSpeeds {
   struct alignas(64) Tally {  // one cache line per thread
     double work = 0.0, seconds = 0.0;
   };
+  /// speed_ with the tallies averaged in (`measured`: every thread has a tally).
+  std::vector<double> blended(std::size_t threads, bool& measured) const;
+  /// Shares of relative speeds: each at least a fifth of an equal share, summing to 1.
+  static std::vector<double> shares_of(const std::vector<double>& speed);
+
   std::vector<Tally> tally_;
-  std::vector<double> speed_;  // relative speeds, summing to 1 (empty: none measured)
+  std::vector<double> speed_;    // relative speeds, summing to 1 (empty: none measured)
+  std::vector<double> applied_;  // the last shares next_shares gave
   std::vector<double> fixed_;
 };
 

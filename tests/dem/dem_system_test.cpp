@@ -500,6 +500,21 @@ TEST(ThreadSpeeds, GivesTheFasterThreadMoreWorkAndFollowsAChange) {
     s = speeds.next_shares(2);
   }
   EXPECT_NEAR(s[1], 0.1 / 1.1, 2e-3);  // (1, 0.1) normalised
+  // Between list builds a new split is due only once 50 ms are measured and a share would move
+  // by more than 0.02.
+  ThreadSpeeds between;
+  between.prepare(2);
+  between.next_shares(2);
+  between.record(0, 100.0, 0.06);
+  between.record(1, 100.0, 0.061);
+  EXPECT_FALSE(between.resplit_due());  // balanced
+  between.next_shares(2);
+  between.record(0, 100.0, 0.03);
+  between.record(1, 100.0, 0.06);
+  EXPECT_FALSE(between.resplit_due());  // not yet 50 ms
+  between.record(0, 100.0, 0.03);
+  between.record(1, 100.0, 0.06);
+  EXPECT_TRUE(between.resplit_due());  // thread 1 at half speed: its share would fall to ~0.42
   // Fixed shares win over the measured ones.
   speeds.fix({0.3, 0.7});
   EXPECT_EQ(speeds.next_shares(2), (std::vector<double>{0.3, 0.7}));
