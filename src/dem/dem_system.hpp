@@ -202,9 +202,9 @@ class DemSystem {
 
   /// Rebuild the neighbour list every step (for tests of history transfer).
   void set_rebuild_every_step(bool on) { rebuild_every_step_ = on; }
-  /// Fixed shares of the work per thread (summing to 1) instead of the measured speeds
-  /// (ThreadSpeeds), from the next list build on; empty: measured again. For tests and
-  /// benchmarks: no number of the results depends on the split.
+  /// Fixed shares of the work per thread (summing to 1, one per thread of the team) instead of
+  /// the measured speeds (ThreadSpeeds), from the next split on; empty: measured again. For tests
+  /// and benchmarks: no number of the results depends on the split.
   void set_thread_shares(std::vector<double> shares) { thread_speeds_.fix(std::move(shares)); }
   /// The steps run in a team region (run_team) so far, of steps(): the rest ran one region each.
   std::int64_t team_steps() const { return team_steps_; }

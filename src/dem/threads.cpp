@@ -77,11 +77,11 @@ void ThreadSpeeds::prepare(int threads) {
   if (tally_.size() != static_cast<std::size_t>(threads)) tally_.assign(threads, Tally{});
 }
 
-std::vector<double> ThreadSpeeds::blended(std::size_t t, bool& measured) const {
+std::vector<double> ThreadSpeeds::blended(std::size_t t) const {
   std::vector<double> speed =
       speed_.size() == t ? speed_ : std::vector<double>(t, 1.0 / static_cast<double>(t));
   std::vector<double> now(t, 0.0);
-  measured = tally_.size() == t;
+  bool measured = tally_.size() == t;
   for (std::size_t q = 0; q < t && measured; ++q) {
     measured = tally_[q].seconds > 0.0 && tally_[q].work > 0.0;
     if (measured) now[q] = tally_[q].work / tally_[q].seconds;
@@ -107,8 +107,7 @@ std::vector<double> ThreadSpeeds::shares_of(const std::vector<double>& speed) {
 std::vector<double> ThreadSpeeds::next_shares(int threads) {
   const std::size_t t = static_cast<std::size_t>(threads);
   if (fixed_.size() == t) return fixed_;
-  bool measured = false;
-  speed_ = blended(t, measured);
+  speed_ = blended(t);
   tally_.assign(t, Tally{});
   applied_ = shares_of(speed_);
   return applied_;
@@ -117,8 +116,8 @@ std::vector<double> ThreadSpeeds::next_shares(int threads) {
 bool ThreadSpeeds::resplit_due() const {
   const std::size_t t = tally_.size();
   if (t < 2 || fixed_.size() == t || applied_.size() != t || tally_[0].seconds < 0.05) return false;
-  bool measured = false;
-  const std::vector<double> next = shares_of(blended(t, measured));
+  if (tally_[0].seconds >= 0.5) return true;
+  const std::vector<double> next = shares_of(blended(t));
   for (std::size_t q = 0; q < t; ++q)
     if (std::abs(next[q] - applied_[q]) > 0.02) return true;
   return false;

@@ -59,17 +59,19 @@ class ThreadSpeeds {
   std::vector<double> next_shares(int threads);
   /// Whether to split anew without waiting for a list build (a settled bed rebuilds rarely):
   /// after 50 ms of a thread's sweeps, when next_shares would move a share by more than 0.02
-  /// (a new split costs a serial pass, and the pebbles that change thread their cache lines).
+  /// (a new split costs a serial pass, and the pebbles that change thread their cache lines);
+  /// and after 0.5 s in any case, so that the tallies stay recent.
   bool resplit_due() const;
-  /// Fixed shares instead of the measured ones (tests, benchmarks); empty: measured again.
+  /// Fixed shares instead of the measured ones (tests, benchmarks), for a team of as many
+  /// threads (another team, or empty: measured again).
   void fix(std::vector<double> shares) { fixed_ = std::move(shares); }
 
  private:
   struct alignas(64) Tally {  // one cache line per thread
     double work = 0.0, seconds = 0.0;
   };
-  /// speed_ with the tallies averaged in (`measured`: every thread has a tally).
-  std::vector<double> blended(std::size_t threads, bool& measured) const;
+  /// speed_ with the tallies averaged in (as it is unless every thread has a tally).
+  std::vector<double> blended(std::size_t threads) const;
   /// Shares of relative speeds: each at least a fifth of an equal share, summing to 1.
   static std::vector<double> shares_of(const std::vector<double>& speed);
 

@@ -131,12 +131,14 @@ TEST(DemSystem, PebbleOutsideTheWallIsAnError) {
 
 namespace {
 // 2,500 pebbles (above the parallel threshold) thrown about at up to 1 m/s in a cylinder, falling
-// onto the floor: fast motion, many list rebuilds.
-DemSystem falling_bed() {
+// onto the floor: fast motion, many list rebuilds. The pair and wall loops on `target`.
+DemSystem falling_bed(SimdTarget target = SimdTarget::automatic) {
   geometry::Cavity cavity(geometry::WallProfile({{0.6, 0.0}, {0.6, 2.0}}),
                           geometry::HorizontalPlane{0.0, true}, std::nullopt,
                           geometry::ActiveCore{});
-  DemSystem sys(cavity, pebsim::testing::paper_settings(0.5, 0.3));
+  DemSettings settings = pebsim::testing::paper_settings(0.5, 0.3);
+  settings.simd = target;
+  DemSystem sys(cavity, settings);
   std::mt19937_64 rng(5);
   sys.add(insert_lattice(cavity, {0.035, 1.9, 1.0}, 2500, PebbleSpec{}, rng, 0));
   return sys;
@@ -234,14 +236,7 @@ namespace {
 // `threads` threads with the work split in `shares` (empty: the measured speeds').
 ParticleSet run_split(const std::string& state, SimdTarget target, int threads,
                       const std::vector<double>& shares, std::int64_t steps) {
-  geometry::Cavity cavity(geometry::WallProfile({{0.6, 0.0}, {0.6, 2.0}}),
-                          geometry::HorizontalPlane{0.0, true}, std::nullopt,
-                          geometry::ActiveCore{});
-  DemSettings settings = pebsim::testing::paper_settings(0.5, 0.3);
-  settings.simd = target;
-  DemSystem sys(cavity, settings);
-  std::mt19937_64 rng(5);
-  sys.add(insert_lattice(cavity, {0.035, 1.9, 1.0}, 2500, PebbleSpec{}, rng, 0));
+  DemSystem sys = falling_bed(target);
   if (!state.empty()) {
     std::stringstream in(state);
     sys.read_state(in);
@@ -515,6 +510,14 @@ TEST(ThreadSpeeds, GivesTheFasterThreadMoreWorkAndFollowsAChange) {
   between.record(0, 100.0, 0.03);
   between.record(1, 100.0, 0.06);
   EXPECT_TRUE(between.resplit_due());  // thread 1 at half speed: its share would fall to ~0.42
+  ThreadSpeeds balanced;
+  balanced.prepare(2);
+  balanced.next_shares(2);
+  for (int k = 0; k < 10; ++k) {
+    balanced.record(0, 100.0, 0.06);
+    balanced.record(1, 100.0, 0.06);
+  }
+  EXPECT_TRUE(balanced.resplit_due());  // 0.6 s measured: folded in, so the tallies stay recent
   // Fixed shares win over the measured ones.
   speeds.fix({0.3, 0.7});
   EXPECT_EQ(speeds.next_shares(2), (std::vector<double>{0.3, 0.7}));
