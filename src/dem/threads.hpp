@@ -4,6 +4,7 @@
 /// docs/dem.md, "Deterministic threading".
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace pebsim::dem {
