@@ -375,7 +375,7 @@ class DemSystem {
   std::vector<Vec3> wall_history_;       // tangential history per slot
   std::vector<std::uint8_t> near_wall_;  // within radius + skin of a wall at the last list build
   // Per thread: its contributions to the pebbles of deferred zones, in its sweep's order, sized
-  // per list build for every listed pair that can contribute (so no allocation in the sweep).
+  // at each split for every listed pair that can contribute (so no allocation in the sweep).
   struct ZoneLog {
     std::vector<ZoneAdd> adds;
     std::size_t size = 0;  // written this sweep
