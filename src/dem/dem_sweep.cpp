@@ -133,8 +133,9 @@ void DemSystem::find_foreign_ends(int threads) {
   // Room for every contribution a listed pair can log: both of a pair under a zone pebble, the
   // partner's of one under a later pebble of the tail.
   zone_logs_.resize(threads);
+  deferred_end_.resize(threads);
   for (int q = 0; q < threads; ++q) {
-    const std::size_t zone_end = deferred_end_of(q);
+    const std::size_t zone_end = deferred_end_[q] = deferred_end_of(q);
     const std::size_t tail = std::max(tail_first_[q], zone_end);
     const std::size_t room =
         2 * (off[zone_end] - off[split_[q]]) + (off[split_[q + 1]] - off[tail]);
@@ -220,7 +221,7 @@ DemSystem::SweepThread DemSystem::begin_thread(int threads, bool initialised) {
   s.t = particles_.torque.data();
   // This thread's first pebbles up to `deferred_end` are partners of earlier threads' pebbles:
   // they are complete, and may move, only once those threads are done.
-  s.deferred_end = threads > 1 ? deferred_end_of(s.tid) : s.first;
+  s.deferred_end = threads > 1 ? deferred_end_[s.tid] : s.first;
   s.tail_first = threads > 1 ? tail_first_[s.tid] : s.last;
   if (threads > 1) s.log = zone_logs_[s.tid].adds.data();
   s.kicked = s.first;

@@ -324,9 +324,9 @@ class DemSystem {
   int advance_displacement_bound(double vmax2);
   /// `moved` for a displacement bound `bound`: 0 when it is safely below skin / 2, else -1.
   int moved_within(double bound) const;
-  /// split_ (with the shares of thread_speeds_), foreign_end_, tail_first_ and the zone logs'
-  /// sizes for the current list and `threads`: at every list build, and between builds when
-  /// ThreadSpeeds::resplit_due.
+  /// split_ (with the shares of thread_speeds_), foreign_end_, tail_first_, deferred_end_ and
+  /// the zone logs' sizes for the current list and `threads`: at every list build, and between
+  /// builds when ThreadSpeeds::resplit_due.
   void find_foreign_ends(int threads);
   /// One past the deferred zone of thread `tid` (valid foreign_end_ and split_).
   std::size_t deferred_end_of(int tid) const;
@@ -382,6 +382,7 @@ class DemSystem {
   };
   std::vector<ZoneLog> zone_logs_;
   std::vector<std::size_t> tail_first_;     // per thread: SweepThread::tail_first
+  std::vector<std::size_t> deferred_end_;   // per thread: deferred_end_of, at the split
   std::vector<double> split_work_;          // per thread: its block's work (work_split's units)
   std::vector<std::uint64_t> pebble_work_;  // pebble_work of the list, for the key {builds, n}
   std::array<std::int64_t, 2> pebble_work_key_{-1, 0};

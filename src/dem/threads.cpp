@@ -109,17 +109,20 @@ std::vector<double> ThreadSpeeds::next_shares(int threads) {
   if (fixed_.size() == t) return fixed_;
   speed_ = blended(t);
   tally_.assign(t, Tally{});
+  next_check_ = 0.05;
   applied_ = shares_of(speed_);
   return applied_;
 }
 
-bool ThreadSpeeds::resplit_due() const {
+bool ThreadSpeeds::resplit_due() {
   const std::size_t t = tally_.size();
-  if (t < 2 || fixed_.size() == t || applied_.size() != t || tally_[0].seconds < 0.05) return false;
+  if (t < 2 || fixed_.size() == t || applied_.size() != t || tally_[0].seconds < next_check_)
+    return false;
   if (tally_[0].seconds >= 0.5) return true;
   const std::vector<double> next = shares_of(blended(t));
   for (std::size_t q = 0; q < t; ++q)
     if (std::abs(next[q] - applied_[q]) > 0.02) return true;
+  next_check_ = tally_[0].seconds + 0.05;
   return false;
 }
 

@@ -61,8 +61,9 @@ class ThreadSpeeds {
   /// Whether to split anew without waiting for a list build (a settled bed rebuilds rarely):
   /// after 50 ms of a thread's sweeps, when next_shares would move a share by more than 0.02
   /// (a new split costs a serial pass, and the pebbles that change thread their cache lines);
-  /// and after 0.5 s in any case, so that the tallies stay recent.
-  bool resplit_due() const;
+  /// and after 0.5 s in any case, so that the tallies stay recent. After a check that found
+  /// no such move, the next comes 50 ms of sweeps later (the check allocates).
+  bool resplit_due();
   /// Fixed shares instead of the measured ones (tests, benchmarks), for a team of as many
   /// threads (another team, or empty: measured again).
   void fix(std::vector<double> shares) { fixed_ = std::move(shares); }
@@ -79,6 +80,7 @@ class ThreadSpeeds {
   std::vector<Tally> tally_;
   std::vector<double> speed_;    // relative speeds, summing to 1 (empty: none measured)
   std::vector<double> applied_;  // the last shares next_shares gave
+  double next_check_ = 0.05;     // thread 0's tallied seconds at which resplit_due looks again
   std::vector<double> fixed_;
 };
 

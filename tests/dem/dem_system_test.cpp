@@ -510,6 +510,19 @@ TEST(ThreadSpeeds, GivesTheFasterThreadMoreWorkAndFollowsAChange) {
   between.record(0, 100.0, 0.03);
   between.record(1, 100.0, 0.06);
   EXPECT_TRUE(between.resplit_due());  // thread 1 at half speed: its share would fall to ~0.42
+  // After a check that found the shares in place, the next comes 50 ms of sweeps later.
+  ThreadSpeeds later;
+  later.prepare(2);
+  later.next_shares(2);
+  later.record(0, 100.0, 0.06);
+  later.record(1, 100.0, 0.06);
+  EXPECT_FALSE(later.resplit_due());  // balanced at 60 ms: next look at 110 ms
+  later.record(0, 100.0, 0.03);
+  later.record(1, 100.0, 0.12);
+  EXPECT_FALSE(later.resplit_due());  // 90 ms: not looked at
+  later.record(0, 100.0, 0.03);
+  later.record(1, 100.0, 0.12);
+  EXPECT_TRUE(later.resplit_due());  // 120 ms: thread 1 now at a third of the speed
   ThreadSpeeds balanced;
   balanced.prepare(2);
   balanced.next_shares(2);
