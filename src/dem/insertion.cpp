@@ -47,6 +47,21 @@ class OverlapGrid {
           if ((x != cx || y != cy || z != cz) && overlaps_in(cell(x, y, z), p, r)) return true;
     return false;
   }
+  /// Whether one sphere added blocks every centre within `spread` of c for a pebble of radius
+  /// r: |c - p_j| + spread < r + r_j. Such a sphere lies within one cell width of c (when
+  /// r + r_j <= the cell's reach), so c's own and neighbouring cells hold it if it exists.
+  bool blocks_ball(const Vec3& c, double spread, double r) const {
+    const std::int64_t cx = index(c.x - lo_.x), cy = index(c.y - lo_.y), cz = index(c.z - lo_.z);
+    for (std::int64_t z = std::max<std::int64_t>(cz - 1, 0); z <= std::min(cz + 1, nz_ - 1); ++z)
+      for (std::int64_t y = std::max<std::int64_t>(cy - 1, 0); y <= std::min(cy + 1, ny_ - 1); ++y)
+        for (std::int64_t x = std::max<std::int64_t>(cx - 1, 0); x <= std::min(cx + 1, nx_ - 1);
+             ++x)
+          for (std::int64_t k = head_[cell(x, y, z)]; k >= 0; k = next_[k]) {
+            const double reach = r + items_[k].second - spread;
+            if (reach > 0.0 && norm2(items_[k].first - c) < reach * reach) return true;
+          }
+    return false;
+  }
 
  private:
   static constexpr double max_cells = 4.0e6;
@@ -106,9 +121,11 @@ double PebbleSpec::max_radius() const {
   return r * (1.0 + std::max(0.0, radius_spread));
 }
 
-ParticleSet insert_random(const geometry::Cavity& cavity, const InsertionRegion& region,
-                          std::int64_t count, const PebbleSpec& spec, const ParticleSet& existing,
-                          std::mt19937_64& rng, std::int64_t first_id) {
+namespace {
+/// The overlap grid over the region's box, holding the pebbles of `existing` that can touch a
+/// pebble inserted in it.
+OverlapGrid region_grid(const geometry::Cavity& cavity, const InsertionRegion& region,
+                        const PebbleSpec& spec, const ParticleSet& existing) {
   const double r_max = spec.max_radius();
   const double r_wall = cavity.side().r_max();
   OverlapGrid grid({-r_wall, -r_wall, region.z_min}, {r_wall, r_wall, region.z_max}, 2.0 * r_max);
@@ -117,6 +134,15 @@ ParticleSet insert_random(const geometry::Cavity& cavity, const InsertionRegion&
     if (p.z > region.z_min - 2 * r_max && p.z < region.z_max + 2 * r_max)
       grid.add(p, existing.radius[i]);
   }
+  return grid;
+}
+}  // namespace
+
+ParticleSet insert_random(const geometry::Cavity& cavity, const InsertionRegion& region,
+                          std::int64_t count, const PebbleSpec& spec, const ParticleSet& existing,
+                          std::mt19937_64& rng, std::int64_t first_id) {
+  OverlapGrid grid = region_grid(cavity, region, spec, existing);
+  const double r_wall = cavity.side().r_max();
   std::uniform_real_distribution<double> ux(-r_wall, r_wall), uz(region.z_min, region.z_max);
   ParticleSet out;
   // Give up after many consecutive misses: the region is as full as random insertion gets.
@@ -137,6 +163,116 @@ ParticleSet insert_random(const geometry::Cavity& cavity, const InsertionRegion&
     grid.add(p, r);
     out.add(first_id + static_cast<std::int64_t>(out.size()), p, r, d.density,
             draw_velocity(region.max_speed, rng), d.kind);
+  }
+  return out;
+}
+
+double PebbleSpec::min_radius() const {
+  double r = radius;
+  if (!kinds.empty()) {
+    r = kinds.front().radius;
+    for (const PebbleKindSpec& k : kinds) r = std::min(r, k.radius);
+  }
+  return r * (1.0 - std::clamp(radius_spread, 0.0, 1.0));
+}
+
+namespace {
+/// The cubes of a saturated insertion that may still hold the centre of a pebble of radius
+/// `r_min`: all of one side at a time.
+class FreeCubes {
+ public:
+  FreeCubes(const geometry::Cavity& cavity, const InsertionRegion& region, double r_min)
+      : cavity_(cavity), region_(region), r_min_(r_min), side_(r_min) {}
+  /// The cubes of side r_min over the region's box that may still hold a centre.
+  void cover(const OverlapGrid& grid) {
+    const double r_wall = cavity_.side().r_max();
+    const auto n = [&](double length) {
+      return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(length / side_)));
+    };
+    const std::int64_t nxy = n(2 * r_wall), nz = n(region_.z_max - region_.z_min);
+    for (std::int64_t k = 0; k < nz; ++k)
+      for (std::int64_t j = 0; j < nxy; ++j)
+        for (std::int64_t i = 0; i < nxy; ++i)
+          keep({{-r_wall + i * side_, -r_wall + j * side_, region_.z_min + k * side_}, true}, grid);
+  }
+  /// Halves the side: each cube's eight children that may still hold a centre.
+  void split(const OverlapGrid& grid) {
+    std::vector<Cube> parents;
+    parents.swap(cubes_);
+    side_ *= 0.5;
+    for (const Cube& c : parents)
+      for (int k = 0; k < 8; ++k)
+        keep({c.lo + Vec3{(k & 1) * side_, ((k >> 1) & 1) * side_, ((k >> 2) & 1) * side_},
+              c.near_wall},
+             grid);
+  }
+  /// A uniformly random point of a uniformly random cube (so uniform over the cubes' volume).
+  Vec3 draw(std::mt19937_64& rng) const {
+    std::uniform_int_distribution<std::size_t> pick(0, cubes_.size() - 1);
+    std::uniform_real_distribution<double> u(0.0, side_);
+    const Vec3& lo = cubes_[pick(rng)].lo;
+    const double x = u(rng), y = u(rng), z = u(rng);
+    return lo + Vec3{x, y, z};
+  }
+  std::size_t size() const { return cubes_.size(); }
+
+ private:
+  struct Cube {
+    Vec3 lo;         ///< lower corner
+    bool near_wall;  ///< a wall or the region's end may cut it (false: its parent was clear)
+  };
+  /// Keeps the cube unless no centre in it can take a pebble of radius r_min: one pebble
+  /// blocks all of it, it lies outside [z_min, z_max], or every point of it is within r_min of
+  /// a wall. A cube whose every point is at least r_min from the walls and inside [z_min,
+  /// z_max] is marked clear, and so are its children.
+  void keep(Cube cube, const OverlapGrid& grid) {
+    const double half_diagonal = 0.5 * std::sqrt(3.0) * side_;
+    const Vec3 centre = cube.lo + Vec3{0.5 * side_, 0.5 * side_, 0.5 * side_};
+    if (grid.blocks_ball(centre, half_diagonal, r_min_)) return;
+    if (cube.near_wall) {
+      if (cube.lo.z > region_.z_max || cube.lo.z + side_ < region_.z_min) return;
+      if (!cavity_.contains(centre, std::max(0.0, r_min_ - half_diagonal))) return;
+      cube.near_wall = cube.lo.z < region_.z_min || cube.lo.z + side_ > region_.z_max ||
+                       !cavity_.contains(centre, r_min_ + half_diagonal);
+    }
+    cubes_.push_back(cube);
+  }
+  const geometry::Cavity& cavity_;
+  InsertionRegion region_;
+  double r_min_, side_;
+  std::vector<Cube> cubes_;
+};
+}  // namespace
+
+ParticleSet insert_saturated(const geometry::Cavity& cavity, const InsertionRegion& region,
+                             std::int64_t count, const PebbleSpec& spec,
+                             const ParticleSet& existing, std::mt19937_64& rng,
+                             std::int64_t first_id) {
+  OverlapGrid grid = region_grid(cavity, region, spec, existing);
+  FreeCubes cubes(cavity, region, spec.min_radius());
+  cubes.cover(grid);
+  ParticleSet out;
+  StopPoll poll;  // an absurd count or size must not hold off SIGINT/SIGTERM
+  // Zhang & Torquato 2013 (Phys. Rev. E 88, 053312): tries in the cubes that may still hold a
+  // centre, then halve the cubes and drop those a pebble blocks; at 1/1024 of the smallest
+  // radius the room left is below any pebble count.
+  constexpr int max_halvings = 10;
+  for (int halving = 0; cubes.size() > 0 && static_cast<std::int64_t>(out.size()) < count;
+       ++halving) {
+    for (std::size_t t = 0, tries = cubes.size();
+         t < tries && static_cast<std::int64_t>(out.size()) < count; ++t) {
+      poll();
+      const Drawn d = draw_pebble(first_id + static_cast<std::int64_t>(out.size()), spec, rng);
+      const Vec3 p = cubes.draw(rng);
+      if (p.z < region.z_min || p.z > region.z_max || !cavity.contains(p, d.radius) ||
+          grid.overlaps(p, d.radius))
+        continue;
+      grid.add(p, d.radius);
+      out.add(first_id + static_cast<std::int64_t>(out.size()), p, d.radius, d.density,
+              draw_velocity(region.max_speed, rng), d.kind);
+    }
+    if (halving == max_halvings) break;
+    cubes.split(grid);
   }
   return out;
 }

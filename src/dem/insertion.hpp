@@ -30,6 +30,8 @@ struct PebbleSpec {
   std::uint64_t kind_seed = 1;
   /// The largest radius any pebble can get.
   double max_radius() const;
+  /// The smallest radius any pebble can get.
+  double min_radius() const;
 };
 
 /// Where and how to insert.
@@ -45,6 +47,15 @@ struct InsertionRegion {
 ParticleSet insert_random(const geometry::Cavity& cavity, const InsertionRegion& region,
                           std::int64_t count, const PebbleSpec& spec, const ParticleSet& existing,
                           std::mt19937_64& rng, std::int64_t first_id);
+
+/// Random sequential insertion to saturation: as insert_random, but the candidates are drawn
+/// only where a pebble's centre may still fit (cubes of free space, halved as the region fills),
+/// so a batch stops only when no pebble fits anywhere (for equal spheres away from walls, the
+/// saturation packing 0.384) or `count` are placed. Deterministic for a seed.
+ParticleSet insert_saturated(const geometry::Cavity& cavity, const InsertionRegion& region,
+                             std::int64_t count, const PebbleSpec& spec,
+                             const ParticleSet& existing, std::mt19937_64& rng,
+                             std::int64_t first_id);
 
 /// A jittered simple-cubic lattice (spacing 1.04 d_max), filled from z_min up, as the LIGGGHTS
 /// benchmark's initial state (peers/common/make_init.py). Fails when the region cannot hold

@@ -99,7 +99,8 @@ void validate(const Table& root, const CoupledCase& k) {
   if (c.insertion.method == "file")
     root.table("dem")
         .table("insertion")
-        .fail_key("method", "a coupled run fills with \"random\" or \"lattice\" insertion");
+        .fail_key("method",
+                  "a coupled run fills with \"random\", \"saturated\" or \"lattice\" insertion");
   check_power_table_covers(root, k.fluid.power, c.cavity);
   for (std::int64_t id : k.fuel.pebble_power.id)
     if (id >= c.pebble_count)

@@ -297,7 +297,7 @@ void read_dem(const Table& d, DemCase& c) {
 
 /// [dem.insertion] (with the pebbles of a file insertion).
 void read_insertion(const Table& ins, const Table& pebbles, bool from_file, DemCase& c) {
-  c.insertion.method = ins.choice("method", "random", {"random", "lattice", "file"});
+  c.insertion.method = ins.choice("method", "random", {"random", "saturated", "lattice", "file"});
   if (from_file) {
     c.insertion.file = ins.existing_file("file");
     c.initial_pebbles = read_pebbles_csv(c.insertion.file, c.pebble.density);

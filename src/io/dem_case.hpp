@@ -13,7 +13,7 @@
 namespace pebsim::io {
 
 struct InsertionConfig {
-  std::string method = "random";  ///< "random" (in batches), "lattice" or "file"
+  std::string method = "random";  ///< "random" or "saturated" (in batches), "lattice" or "file"
   std::string file;               ///< pebbles.csv to start from (method "file")
   dem::InsertionRegion region;
   std::uint64_t seed = 12345;

@@ -26,6 +26,9 @@ std::size_t insert_batch(dem::DemSystem& sys, const io::DemCase& c, std::mt19937
   if (c.insertion.method == "lattice")
     sys.add(dem::insert_lattice(c.cavity, c.insertion.region, c.pebble_count - have, c.pebble, rng,
                                 have));
+  else if (c.insertion.method == "saturated")
+    sys.add(dem::insert_saturated(c.cavity, c.insertion.region, c.pebble_count - have, c.pebble,
+                                  sys.particles(), rng, have));
   else
     sys.add(dem::insert_random(c.cavity, c.insertion.region, c.pebble_count - have, c.pebble,
                                sys.particles(), rng, have));

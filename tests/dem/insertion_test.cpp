@@ -92,3 +92,68 @@ TEST(RandomInsertion, WideCellsForTinyPebblesStillSeeEveryNeighbour) {
   ASSERT_EQ(p.size(), 20000u);
   EXPECT_EQ(overlapping_pairs(p), 0);
 }
+
+TEST(SaturatedInsertion, FillsARegionUntilNoPebbleFits) {
+  // Random sequential addition of equal spheres saturates at 0.3841 (Zhang & Torquato 2013, Phys.
+  // Rev. E 88, 053312); a cylinder's wall and the region's ends lower it by a few %. Saturated:
+  // 200,000 uniform candidates afterwards find no room (insert_random places none).
+  const geometry::Cavity cavity(geometry::WallProfile({{0.5, 0.0}, {0.5, 1.0}}),
+                                geometry::HorizontalPlane{0.0, true},
+                                geometry::HorizontalPlane{1.0, false}, geometry::ActiveCore{});
+  std::mt19937_64 rng(11);
+  const InsertionRegion region{0.03, 0.57, 0.0};
+  const ParticleSet p = insert_saturated(cavity, region, 1000000, {}, {}, rng, 0);
+  const double packing = solid_volume(p) / cavity.volume(0.0, 0.6);
+  EXPECT_GT(packing, 0.34);
+  EXPECT_LT(packing, 0.3841);
+  EXPECT_EQ(overlapping_pairs(p), 0);
+  int outside = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    outside += cavity.contains(p.position[i], p.radius[i]) && p.position[i].z >= region.z_min &&
+                       p.position[i].z <= region.z_max
+                   ? 0
+                   : 1;
+  EXPECT_EQ(outside, 0);
+  const ParticleSet more = insert_random(cavity, region, 1000000, {}, p, rng, 1000000);
+  EXPECT_EQ(more.size(), 0u);
+}
+
+TEST(SaturatedInsertion, MixedSizesBesideAnExistingBedOverlapNothingAndRepeatForASeed) {
+  // The paper's core, radius 3 cm +- 10 %: a random band, then a saturated batch into a band
+  // overlapping it. No overlap with either, every pebble inside the cavity and its region, more
+  // pebbles than a random batch of the same region gets, and the same pebbles for the same seed.
+  const auto cavity = geometry::Cavity::htr10_flipped();
+  PebbleSpec spec;
+  spec.radius_spread = 0.1;
+  std::mt19937_64 rng(7);
+  const ParticleSet first = insert_random(cavity, {-0.56, -0.2, 0.0}, 100000, spec, {}, rng, 0);
+  const InsertionRegion band{-0.35, 0.0, 0.0};
+  const auto id = static_cast<std::int64_t>(first.size());
+  std::mt19937_64 a(21), b(21), c(21);
+  const ParticleSet second = insert_saturated(cavity, band, 100000, spec, first, a, id);
+  const ParticleSet again = insert_saturated(cavity, band, 100000, spec, first, b, id);
+  const ParticleSet random = insert_random(cavity, band, 100000, spec, first, c, id);
+  EXPECT_EQ(overlapping_pairs(second, first), 0);
+  int outside = 0;
+  for (std::size_t i = 0; i < second.size(); ++i)
+    outside += cavity.contains(second.position[i], second.radius[i]) &&
+                       second.position[i].z >= band.z_min && second.position[i].z <= band.z_max
+                   ? 0
+                   : 1;
+  EXPECT_EQ(outside, 0);
+  EXPECT_GT(second.size(), random.size() + random.size() / 10);
+  ASSERT_EQ(again.size(), second.size());
+  for (std::size_t i = 0; i < second.size(); ++i) {
+    EXPECT_EQ(again.position[i], second.position[i]);
+    EXPECT_EQ(again.radius[i], second.radius[i]);
+  }
+}
+
+TEST(SaturatedInsertion, StopsAtTheCountAsked) {
+  const auto cavity = geometry::Cavity::htr10_flipped();
+  std::mt19937_64 rng(3);
+  const ParticleSet p = insert_saturated(cavity, {-0.56, 0.5, 0.0}, 700, {}, {}, rng, 40);
+  ASSERT_EQ(p.size(), 700u);
+  EXPECT_EQ(p.id.front(), 40);
+  EXPECT_EQ(p.id.back(), 739);
+}
