@@ -181,11 +181,18 @@ namespace {
 /// `r_min`: all of one side at a time.
 class FreeCubes {
  public:
+  /// At most this many cubes cover the region's box, and they are halved only while at most
+  /// this many are left (so that at most 8x as many, 256 MB, are ever held).
+  static constexpr double max_cubes = 1.0e6;
+
   FreeCubes(const geometry::Cavity& cavity, const InsertionRegion& region, double r_min)
-      : cavity_(cavity), region_(region), r_min_(r_min), side_(r_min) {}
-  /// The cubes of side r_min over the region's box that may still hold a centre.
+      : cavity_(cavity), region_(region), r_min_(r_min) {}
+  /// Cubes of side r_min over the region's box, or wider for tiny pebbles in a big region (at
+  /// most max_cubes), but those that cannot hold a centre.
   void cover(const OverlapGrid& grid) {
     const double r_wall = cavity_.side().r_max();
+    const double box = 4 * r_wall * r_wall * (region_.z_max - region_.z_min);
+    side_ = std::max(r_min_, std::cbrt(box / max_cubes));
     const auto n = [&](double length) {
       return std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(length / side_)));
     };
@@ -231,7 +238,9 @@ class FreeCubes {
     if (grid.blocks_ball(centre, half_diagonal, r_min_)) return;
     if (cube.near_wall) {
       if (cube.lo.z > region_.z_max || cube.lo.z + side_ < region_.z_min) return;
-      if (!cavity_.contains(centre, std::max(0.0, r_min_ - half_diagonal))) return;
+      // Every point within half_diagonal of a centre that is within r_min - half_diagonal of a
+      // wall (or outside) is within r_min of it (for a cube narrower than r_min only).
+      if (half_diagonal < r_min_ && !cavity_.contains(centre, r_min_ - half_diagonal)) return;
       cube.near_wall = cube.lo.z < region_.z_min || cube.lo.z + side_ > region_.z_max ||
                        !cavity_.contains(centre, r_min_ + half_diagonal);
     }
@@ -239,7 +248,7 @@ class FreeCubes {
   }
   const geometry::Cavity& cavity_;
   InsertionRegion region_;
-  double r_min_, side_;
+  double r_min_, side_ = 0.0;
   std::vector<Cube> cubes_;
 };
 }  // namespace
@@ -257,8 +266,9 @@ ParticleSet insert_saturated(const geometry::Cavity& cavity, const InsertionRegi
   // centre, then halve the cubes and drop those a pebble blocks; at 1/1024 of the smallest
   // radius the room left is below any pebble count.
   constexpr int max_halvings = 10;
-  for (int halving = 0; cubes.size() > 0 && static_cast<std::int64_t>(out.size()) < count;
-       ++halving) {
+  int halvings = 0;
+  while (cubes.size() > 0 && static_cast<std::int64_t>(out.size()) < count) {
+    const std::size_t before = out.size();
     for (std::size_t t = 0, tries = cubes.size();
          t < tries && static_cast<std::int64_t>(out.size()) < count; ++t) {
       poll();
@@ -271,7 +281,12 @@ ParticleSet insert_saturated(const geometry::Cavity& cavity, const InsertionRegi
       out.add(first_id + static_cast<std::int64_t>(out.size()), p, d.radius, d.density,
               draw_velocity(region.max_speed, rng), d.kind);
     }
-    if (halving == max_halvings) break;
+    if (cubes.size() > FreeCubes::max_cubes) {
+      // Too many to halve (tiny pebbles in a big region): try again while pebbles still land.
+      if (out.size() == before) break;
+      continue;
+    }
+    if (halvings++ == max_halvings) break;
     cubes.split(grid);
   }
   return out;

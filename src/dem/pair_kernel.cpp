@@ -462,6 +462,9 @@ const std::vector<Kernels>& kernels() {
 }
 
 const Kernels& kernels_for(SimdTarget target) {
+  // Called per block of pairs with a resolved target: found without resolving it again.
+  for (const Kernels& k : kernels())
+    if (k.target == target) return k;
   const SimdTarget t = resolve_simd_target(target);
   for (const Kernels& k : kernels())
     if (k.target == t) return k;

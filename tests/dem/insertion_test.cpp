@@ -157,3 +157,27 @@ TEST(SaturatedInsertion, StopsAtTheCountAsked) {
   EXPECT_EQ(p.id.front(), 40);
   EXPECT_EQ(p.id.back(), 739);
 }
+
+TEST(SaturatedInsertion, TinyPebblesInABigRegionWidenTheCubes) {
+  // 1.5 mm pebbles in a cylinder of radius 0.5 m, a band 0.2 m high: cubes of one radius would be
+  // 6e7; at most 1e6 cover the box (5.8 mm wide, wider than the radius). The count is placed,
+  // without overlap, inside, out to the wall.
+  const geometry::Cavity cavity(geometry::WallProfile({{0.5, 0.0}, {0.5, 1.0}}),
+                                geometry::HorizontalPlane{0.0, true},
+                                geometry::HorizontalPlane{1.0, false}, geometry::ActiveCore{});
+  PebbleSpec spec;
+  spec.radius = 0.0015;
+  std::mt19937_64 rng(13);
+  const InsertionRegion region{0.002, 0.202, 0.0};
+  const ParticleSet p = insert_saturated(cavity, region, 20000, spec, {}, rng, 0);
+  ASSERT_EQ(p.size(), 20000u);
+  EXPECT_EQ(overlapping_pairs(p), 0);
+  int outside = 0;
+  double r_far = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    outside += cavity.contains(p.position[i], p.radius[i]) ? 0 : 1;
+    r_far = std::max(r_far, std::hypot(p.position[i].x, p.position[i].y));
+  }
+  EXPECT_EQ(outside, 0);
+  EXPECT_GT(r_far, 0.49);  // the cubes at the wall were kept
+}
