@@ -40,6 +40,24 @@ double solid_volume(const ParticleSet& p) {
   for (double r : p.radius) v += sphere_volume(r);
   return v;
 }
+
+/// A closed cylinder of radius 0.5 m between z = 0 and 1 m.
+geometry::Cavity cylinder() {
+  return geometry::Cavity(geometry::WallProfile({{0.5, 0.0}, {0.5, 1.0}}),
+                          geometry::HorizontalPlane{0.0, true},
+                          geometry::HorizontalPlane{1.0, false}, geometry::ActiveCore{});
+}
+
+/// Pebbles of `p` outside the cavity (with their radius) or with a centre outside the region.
+int outside(const geometry::Cavity& cavity, const ParticleSet& p, const InsertionRegion& region) {
+  int n = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    n += cavity.contains(p.position[i], p.radius[i]) && p.position[i].z >= region.z_min &&
+                 p.position[i].z <= region.z_max
+             ? 0
+             : 1;
+  return n;
+}
 }  // namespace
 
 TEST(RandomInsertion, TwoBatchesOfMixedSizesOverlapNothingAndStayInside) {
@@ -66,9 +84,7 @@ TEST(RandomInsertion, FillsARegionToTheLoosePackingOfRandomInsertion) {
   // Random sequential addition of equal spheres jams at 0.38 (Feder 1980, J. Theor. Biol. 87,
   // 237); giving up after 20,000 misses in a row stops near 0.3, lower beside the walls. A grid
   // that saw overlaps where there are none would stop far below.
-  const geometry::Cavity cavity(geometry::WallProfile({{0.5, 0.0}, {0.5, 1.0}}),
-                                geometry::HorizontalPlane{0.0, true},
-                                geometry::HorizontalPlane{1.0, false}, geometry::ActiveCore{});
+  const geometry::Cavity cavity = cylinder();
   std::mt19937_64 rng(11);
   const ParticleSet p = insert_random(cavity, {0.03, 0.57, 0.0}, 1000000, {}, {}, rng, 0);
   const double packing = solid_volume(p) / cavity.volume(0.0, 0.6);
@@ -82,9 +98,7 @@ TEST(RandomInsertion, WideCellsForTinyPebblesStillSeeEveryNeighbour) {
   // ~4 million, 3.7 mm wide instead of one diameter (3 mm). About 1 % of the candidates fall
   // within reach of a pebble in another cell: a grid that missed a neighbour cell would let
   // ~200 of the 20,000 overlap.
-  const geometry::Cavity cavity(geometry::WallProfile({{0.5, 0.0}, {0.5, 1.0}}),
-                                geometry::HorizontalPlane{0.0, true},
-                                geometry::HorizontalPlane{1.0, false}, geometry::ActiveCore{});
+  const geometry::Cavity cavity = cylinder();
   PebbleSpec spec;
   spec.radius = 0.0015;
   std::mt19937_64 rng(13);
@@ -97,9 +111,7 @@ TEST(SaturatedInsertion, FillsARegionUntilNoPebbleFits) {
   // Random sequential addition of equal spheres saturates at 0.3841 (Zhang & Torquato 2013, Phys.
   // Rev. E 88, 053312); a cylinder's wall and the region's ends lower it by a few %. Saturated:
   // 200,000 uniform candidates afterwards find no room (insert_random places none).
-  const geometry::Cavity cavity(geometry::WallProfile({{0.5, 0.0}, {0.5, 1.0}}),
-                                geometry::HorizontalPlane{0.0, true},
-                                geometry::HorizontalPlane{1.0, false}, geometry::ActiveCore{});
+  const geometry::Cavity cavity = cylinder();
   std::mt19937_64 rng(11);
   const InsertionRegion region{0.03, 0.57, 0.0};
   const ParticleSet p = insert_saturated(cavity, region, 1000000, {}, {}, rng, 0);
@@ -107,13 +119,7 @@ TEST(SaturatedInsertion, FillsARegionUntilNoPebbleFits) {
   EXPECT_GT(packing, 0.34);
   EXPECT_LT(packing, 0.3841);
   EXPECT_EQ(overlapping_pairs(p), 0);
-  int outside = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    outside += cavity.contains(p.position[i], p.radius[i]) && p.position[i].z >= region.z_min &&
-                       p.position[i].z <= region.z_max
-                   ? 0
-                   : 1;
-  EXPECT_EQ(outside, 0);
+  EXPECT_EQ(outside(cavity, p, region), 0);
   const ParticleSet more = insert_random(cavity, region, 1000000, {}, p, rng, 1000000);
   EXPECT_EQ(more.size(), 0u);
 }
@@ -134,13 +140,7 @@ TEST(SaturatedInsertion, MixedSizesBesideAnExistingBedOverlapNothingAndRepeatFor
   const ParticleSet again = insert_saturated(cavity, band, 100000, spec, first, b, id);
   const ParticleSet random = insert_random(cavity, band, 100000, spec, first, c, id);
   EXPECT_EQ(overlapping_pairs(second, first), 0);
-  int outside = 0;
-  for (std::size_t i = 0; i < second.size(); ++i)
-    outside += cavity.contains(second.position[i], second.radius[i]) &&
-                       second.position[i].z >= band.z_min && second.position[i].z <= band.z_max
-                   ? 0
-                   : 1;
-  EXPECT_EQ(outside, 0);
+  EXPECT_EQ(outside(cavity, second, band), 0);
   EXPECT_GT(second.size(), random.size() + random.size() / 10);
   ASSERT_EQ(again.size(), second.size());
   for (std::size_t i = 0; i < second.size(); ++i) {
@@ -162,9 +162,7 @@ TEST(SaturatedInsertion, TinyPebblesInABigRegionWidenTheCubes) {
   // 1.5 mm pebbles in a cylinder of radius 0.5 m, a band 0.2 m high: cubes of one radius would be
   // 6e7; at most 1e6 cover the box (5.8 mm wide, wider than the radius). The count is placed,
   // without overlap, inside, out to the wall.
-  const geometry::Cavity cavity(geometry::WallProfile({{0.5, 0.0}, {0.5, 1.0}}),
-                                geometry::HorizontalPlane{0.0, true},
-                                geometry::HorizontalPlane{1.0, false}, geometry::ActiveCore{});
+  const geometry::Cavity cavity = cylinder();
   PebbleSpec spec;
   spec.radius = 0.0015;
   std::mt19937_64 rng(13);
@@ -172,12 +170,8 @@ TEST(SaturatedInsertion, TinyPebblesInABigRegionWidenTheCubes) {
   const ParticleSet p = insert_saturated(cavity, region, 20000, spec, {}, rng, 0);
   ASSERT_EQ(p.size(), 20000u);
   EXPECT_EQ(overlapping_pairs(p), 0);
-  int outside = 0;
+  EXPECT_EQ(outside(cavity, p, region), 0);
   double r_far = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    outside += cavity.contains(p.position[i], p.radius[i]) ? 0 : 1;
-    r_far = std::max(r_far, std::hypot(p.position[i].x, p.position[i].y));
-  }
-  EXPECT_EQ(outside, 0);
+  for (const Vec3& x : p.position) r_far = std::max(r_far, std::hypot(x.x, x.y));
   EXPECT_GT(r_far, 0.49);  // the cubes at the wall were kept
 }
