@@ -136,6 +136,20 @@ OverlapGrid region_grid(const geometry::Cavity& cavity, const InsertionRegion& r
   }
   return grid;
 }
+
+/// Adds pebble `d` at p to `out` (ids on from first_id) and to the grid when it fits: its centre
+/// in [z_min, z_max], inside the cavity with its radius, overlapping no pebble of the grid.
+bool place(const Vec3& p, const Drawn& d, const geometry::Cavity& cavity,
+           const InsertionRegion& region, OverlapGrid& grid, std::mt19937_64& rng,
+           std::int64_t first_id, ParticleSet& out) {
+  if (p.z < region.z_min || p.z > region.z_max || !cavity.contains(p, d.radius) ||
+      grid.overlaps(p, d.radius))
+    return false;
+  grid.add(p, d.radius);
+  out.add(first_id + static_cast<std::int64_t>(out.size()), p, d.radius, d.density,
+          draw_velocity(region.max_speed, rng), d.kind);
+  return true;
+}
 }  // namespace
 
 ParticleSet insert_random(const geometry::Cavity& cavity, const InsertionRegion& region,
@@ -152,17 +166,8 @@ ParticleSet insert_random(const geometry::Cavity& cavity, const InsertionRegion&
   while (static_cast<std::int64_t>(out.size()) < count && misses < max_misses) {
     poll();
     const Drawn d = draw_pebble(first_id + static_cast<std::int64_t>(out.size()), spec, rng);
-    const double r = d.radius;
     const double x = ux(rng), y = ux(rng), z = uz(rng);
-    const Vec3 p{x, y, z};
-    if (!cavity.contains(p, r) || grid.overlaps(p, r)) {
-      ++misses;
-      continue;
-    }
-    misses = 0;
-    grid.add(p, r);
-    out.add(first_id + static_cast<std::int64_t>(out.size()), p, r, d.density,
-            draw_velocity(region.max_speed, rng), d.kind);
+    misses = place({x, y, z}, d, cavity, region, grid, rng, first_id, out) ? 0 : misses + 1;
   }
   return out;
 }
@@ -273,13 +278,7 @@ ParticleSet insert_saturated(const geometry::Cavity& cavity, const InsertionRegi
          t < tries && static_cast<std::int64_t>(out.size()) < count; ++t) {
       poll();
       const Drawn d = draw_pebble(first_id + static_cast<std::int64_t>(out.size()), spec, rng);
-      const Vec3 p = cubes.draw(rng);
-      if (p.z < region.z_min || p.z > region.z_max || !cavity.contains(p, d.radius) ||
-          grid.overlaps(p, d.radius))
-        continue;
-      grid.add(p, d.radius);
-      out.add(first_id + static_cast<std::int64_t>(out.size()), p, d.radius, d.density,
-              draw_velocity(region.max_speed, rng), d.kind);
+      place(cubes.draw(rng), d, cavity, region, grid, rng, first_id, out);
     }
     if (cubes.size() > FreeCubes::max_cubes) {
       // Too many to halve (tiny pebbles in a big region): try again while pebbles still land.
