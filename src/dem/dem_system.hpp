@@ -237,7 +237,7 @@ class DemSystem {
     ZoneAdd* log = nullptr;
     std::size_t logged = 0;
     Vec3 wall_sum;           ///< force of the walls on its pebbles
-    double vmax2 = 0.0;      ///< largest v^2 of its kicks
+    double vmax2 = 0.0;      ///< largest v^2 of its kicks, or a bound on it (kick_pebbles)
     std::size_t kicked = 0;  ///< its pebbles before this one are kicked
     KickInput kick;          ///< for the vector kick (target scalar: none)
     bool too_many_partners = false;
@@ -304,9 +304,9 @@ class DemSystem {
   /// (so in the order of the pairs' lower pebbles, the list's order).
   void add_deferred(SweepThread& s);
   /// `half_kicks` half kicks of the velocities of pebbles [first, last), then with `drift` the
-  /// drift and the body forces; returns the largest v^2 of the drift (infinite on NaN). With
-  /// `vector` (kick_input) whole vectors of pebbles by kick_vectors, the rest by kick_scalar:
-  /// the same numbers.
+  /// drift and the body forces; returns the largest v^2 of the drift, or the vector kick's bound
+  /// on it (infinite on NaN). With `vector` (kick_input) whole vectors of pebbles by
+  /// kick_vectors, the rest by kick_scalar: the same numbers.
   template <int half_kicks, bool drift>
   double kick_pebbles(std::size_t first, std::size_t last, const KickInput* vector);
   /// The scalar loop of kick_pebbles.

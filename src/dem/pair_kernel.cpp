@@ -83,6 +83,27 @@ class BlockPrefetch {
   std::uint32_t span_, ahead_end_, next_;
 };
 
+// Lane e of the c-th vector of a lane group's interleaved x y z belongs to lane (c N + e) / 3 of
+// the group: lookup c spreads a vector of per-pebble numbers over the c-th vector of their Vec3s.
+struct Spread {
+  Spread() {
+    const D d;
+    const DI di;
+    const std::size_t lanes = hn::Lanes(d);
+    for (std::size_t c = 0; c < 3; ++c) {
+      HWY_ALIGN std::int64_t idx[kMaxLanes];
+      for (std::size_t e = 0; e < lanes; ++e)
+        idx[e] = static_cast<std::int64_t>((c * lanes + e) / 3);
+      at[c] = hn::IndicesFromVec(d, hn::Load(di, idx));
+    }
+  }
+  V operator()(V per_pebble, std::size_t c) const {
+    return hn::TableLookupLanes(per_pebble, at[c]);
+  }
+  Index at[3] = {hn::IndicesFromVec(D(), hn::Zero(DI())), hn::IndicesFromVec(D(), hn::Zero(DI())),
+                 hn::IndicesFromVec(D(), hn::Zero(DI()))};
+};
+
 // Pass 1, over the listed pairs [first, last): which touch. Their indices and separations are
 // packed into `out`; the others lose their history. Prefetches as PairInput describes.
 template <bool Uniform>
@@ -90,14 +111,7 @@ void TouchingPairs(const PairInput& in, std::uint32_t first, std::uint32_t last,
   const D d;
   const DI di;
   const std::size_t lanes = hn::Lanes(d);
-  // Lane e of the c-th vector of a lane group's interleaved x y z belongs to lane (c N + e) / 3.
-  Index spread[3] = {hn::IndicesFromVec(d, hn::Zero(di)), hn::IndicesFromVec(d, hn::Zero(di)),
-                     hn::IndicesFromVec(d, hn::Zero(di))};
-  for (std::size_t c = 0; c < 3; ++c) {
-    HWY_ALIGN std::int64_t idx[kMaxLanes];
-    for (std::size_t e = 0; e < lanes; ++e) idx[e] = static_cast<std::int64_t>((c * lanes + e) / 3);
-    spread[c] = hn::IndicesFromVec(d, hn::Load(di, idx));
-  }
+  const Spread spread;
   std::uint32_t touching = 0;
   BlockPrefetch prefetch(in, first, last);
   const V ru = hn::Set(d, in.uniform_radius);
@@ -135,7 +149,7 @@ void TouchingPairs(const PairInput& in, std::uint32_t first, std::uint32_t last,
     hn::StoreU(pack(sep.z), d, out.dz + t);
     hn::StoreU(pack(dist2), d, out.dist2 + t);
     touching += pack.count;
-    ClearLost(in.history + k, hn::AndNot(touch, valid), count, spread);
+    ClearLost(in.history + k, hn::AndNot(touch, valid), count, spread.at);
   }
   out.touching = touching;
   prefetch.rest();
@@ -308,63 +322,85 @@ void AccumulateKernel(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t, Ve
   }
 }
 
-// One vector of pebbles at a time: their Vec3s are three vectors of interleaved x y z.
+// One group of N pebbles (N lanes) at a time, their Vec3 arrays read as flat doubles: three
+// vectors of interleaved x y z, updated component by component (the same operations as the
+// reference kick, per component), with the per-pebble numbers spread over the components. No
+// array is de-interleaved. The largest speed is bounded per axis: vmax2 = (max vx^2 + max vy^2) +
+// max vz^2, at least every pebble's v^2 (rounding is monotone); the displacement bound it feeds
+// only decides when the displacements are checked (docs/dem.md, "Neighbour list").
 template <int HalfKicks, bool Drift, bool Drag, bool Alike>
 KickResult KickLoop(const KickInput& in, std::size_t first, std::size_t last) {
   const D d;
   const std::size_t lanes = hn::Lanes(d);
+  const Spread spread;
   const double half = 0.5 * in.dt;
   const V dt = hn::Set(d, in.dt), vhalf = hn::Set(d, half);
   const V cv_alike = hn::Set(d, half * in.inv_mass[0]);
   const V cw_alike = hn::Set(d, half * in.inv_inertia[0]);
-  const V m_alike = hn::Set(d, in.mass[0]);
-  const V gx = hn::Set(d, in.gravity.x), gy = hn::Set(d, in.gravity.y);
-  const V gz = hn::Set(d, in.gravity.z);
-  V vmax2 = hn::Zero(d);
+  // Gravity per flat lane: lane e of the c-th vector is axis (c N + e) % 3.
+  V g[3], weight_alike[3], v2max[3];
+  for (std::size_t c = 0; c < 3; ++c) {
+    HWY_ALIGN double axis[kMaxLanes];
+    for (std::size_t e = 0; e < lanes; ++e) {
+      const std::size_t a = (c * lanes + e) % 3;
+      axis[e] = a == 0 ? in.gravity.x : a == 1 ? in.gravity.y : in.gravity.z;
+    }
+    g[c] = hn::Load(d, axis);
+    weight_alike[c] = hn::Mul(g[c], hn::Set(d, in.mass[0]));
+    v2max[c] = hn::Zero(d);
+  }
   auto nan = hn::FirstN(d, 0);
-  auto load3 = [&](const Vec3* p, std::size_t i) {
-    V3 a;
-    hn::LoadInterleaved3(d, &p[i].x, a.x, a.y, a.z);
-    return a;
-  };
-  auto store3 = [&](const V3& a, Vec3* p, std::size_t i) {
-    hn::StoreInterleaved3(a.x, a.y, a.z, d, &p[i].x);
-  };
+  auto flat = [](auto* p, std::size_t i) { return &p[i].x; };
   std::size_t i = first;
   for (; i + lanes <= last; i += lanes) {
-    const V3 f = load3(in.force, i), t = load3(in.torque, i);
-    const V cv = Alike ? cv_alike : hn::Mul(vhalf, hn::LoadU(d, in.inv_mass + i));
-    const V cw = Alike ? cw_alike : hn::Mul(vhalf, hn::LoadU(d, in.inv_inertia + i));
-    V3 v = load3(in.velocity, i), w = load3(in.angular_velocity, i);
-    if constexpr (Drag) {  // v = (v + (f + K U) cv) s
-      const V3 fu = Add3(f, load3(in.drag_push, i));
-      const V s = hn::LoadU(d, in.drag_shrink + i);
-      for (int k = 0; k < HalfKicks; ++k) {
-        v = Scale(Add3(v, Scale(fu, cv)), s);
-        w = Add3(w, Scale(t, cw));
+    const V shrink = Drag ? hn::LoadU(d, in.drag_shrink + i) : hn::Zero(d);
+    const V cv_each = Alike ? cv_alike : hn::Mul(vhalf, hn::LoadU(d, in.inv_mass + i));
+    const V cw_each = Alike ? cw_alike : hn::Mul(vhalf, hn::LoadU(d, in.inv_inertia + i));
+    const V m_each = Alike ? hn::Zero(d) : hn::LoadU(d, in.mass + i);
+    for (std::size_t c = 0; c < 3; ++c) {
+      const std::size_t at = c * lanes;
+      const V cv = Alike ? cv_alike : spread(cv_each, c);
+      const V cw = Alike ? cw_alike : spread(cw_each, c);
+      const V f = hn::LoadU(d, flat(in.force, i) + at), t = hn::LoadU(d, flat(in.torque, i) + at);
+      V v = hn::LoadU(d, flat(in.velocity, i) + at);
+      V w = hn::LoadU(d, flat(in.angular_velocity, i) + at);
+      if constexpr (Drag) {  // v = (v + (f + K U) cv) s
+        const V fu = hn::Add(f, hn::LoadU(d, flat(in.drag_push, i) + at));
+        const V s = spread(shrink, c);
+        for (int k = 0; k < HalfKicks; ++k) {
+          v = hn::Mul(hn::Add(v, hn::Mul(fu, cv)), s);
+          w = hn::Add(w, hn::Mul(t, cw));
+        }
+      } else {
+        for (int k = 0; k < HalfKicks; ++k) {
+          v = hn::Add(v, hn::Mul(f, cv));
+          w = hn::Add(w, hn::Mul(t, cw));
+        }
       }
-    } else {
-      for (int k = 0; k < HalfKicks; ++k) {
-        v = Add3(v, Scale(f, cv));
-        w = Add3(w, Scale(t, cw));
+      hn::StoreU(v, d, flat(in.velocity, i) + at);
+      hn::StoreU(w, d, flat(in.angular_velocity, i) + at);
+      if constexpr (Drift) {
+        double* x = flat(in.position, i) + at;
+        hn::StoreU(hn::Add(hn::LoadU(d, x), hn::Mul(v, dt)), d, x);
+        const V v2 = hn::Mul(v, v);
+        v2max[c] = hn::Max(v2max[c], v2);
+        nan = hn::Or(nan, hn::IsNaN(v2));
+        V weight = Alike ? weight_alike[c] : hn::Mul(g[c], spread(m_each, c));
+        if (in.external_force)
+          weight = hn::Add(weight, hn::LoadU(d, flat(in.external_force, i) + at));
+        hn::StoreU(weight, d, flat(in.force, i) + at);
+        hn::StoreU(hn::Zero(d), d, flat(in.torque, i) + at);
       }
-    }
-    store3(v, in.velocity, i);
-    store3(w, in.angular_velocity, i);
-    if constexpr (Drift) {
-      store3(Add3(load3(in.position, i), Scale(v, dt)), in.position, i);
-      const V v2 = Dot(v, v);
-      vmax2 = hn::Max(vmax2, v2);
-      nan = hn::Or(nan, hn::IsNaN(v2));
-      const V m = Alike ? m_alike : hn::LoadU(d, in.mass + i);
-      V3 weight{hn::Mul(gx, m), hn::Mul(gy, m), hn::Mul(gz, m)};
-      if (in.external_force) weight = Add3(weight, load3(in.external_force, i));
-      store3(weight, in.force, i);
-      const V zero = hn::Zero(d);
-      store3({zero, zero, zero}, in.torque, i);
     }
   }
-  return {i, hn::GetLane(hn::MaxOfLanes(d, vmax2)), !hn::AllFalse(d, nan)};
+  double axis_max[3] = {0.0, 0.0, 0.0};
+  if constexpr (Drift) {
+    HWY_ALIGN double lane[3 * kMaxLanes];
+    for (std::size_t c = 0; c < 3; ++c) hn::Store(v2max[c], d, lane + c * lanes);
+    for (std::size_t e = 0; e < 3 * lanes; ++e)
+      axis_max[e % 3] = std::max(axis_max[e % 3], lane[e]);
+  }
+  return {i, (axis_max[0] + axis_max[1]) + axis_max[2], !hn::AllFalse(d, nan)};
 }
 
 template <int HalfKicks, bool Drift>

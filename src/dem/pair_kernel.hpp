@@ -156,16 +156,18 @@ struct KickInput {
 };
 
 /// What kick_vectors did: pebbles [first, end) kicked (whole vectors; the caller kicks the rest),
-/// their largest v^2 after the drift, and whether a v^2 was NaN.
+/// a bound on their largest v^2 after the drift ((max vx^2 + max vy^2) + max vz^2), and whether a
+/// v^2 was NaN.
 struct KickResult {
   std::size_t end = 0;
   double vmax2 = 0.0;
   bool nan = false;
 };
 
-/// `half_kicks` (1 or 2) half kicks of pebbles [first, last), then with `drift` the drift, the
-/// largest v^2 and the forces reset to the weight (plus the external force) and the torques to
-/// zero, for whole vectors of pebbles from `first`: bit for bit DemSystem::kick_pebbles.
+/// `half_kicks` (1 or 2) half kicks of pebbles [first, last), then with `drift` the drift, a
+/// bound on the largest v^2 (KickResult) and the forces reset to the weight (plus the external
+/// force) and the torques to zero, for whole vectors of pebbles from `first`: bit for bit
+/// DemSystem::kick_pebbles.
 KickResult kick_vectors(const KickInput& in, int half_kicks, bool drift, std::size_t first,
                         std::size_t last);
 

@@ -508,7 +508,8 @@ KickInput kick_input_of(KickArrays& a, SimdTarget target, bool alike, bool drag,
 }  // namespace
 
 TEST(PairKernel, VectorKickMatchesTheReferenceKickOnEveryTarget) {
-  // 37 pebbles from pebble 3: whole vectors up to the last one that fits, nothing past it.
+  // 37 pebbles from pebble 3: whole vectors up to the last one that fits, nothing past it; the
+  // largest v^2 bounded per axis, (max vx^2 + max vy^2) + max vz^2.
   constexpr std::size_t n = 37, first = 3;
   const std::vector<SimdTarget>& targets = supported_vector_targets();
   if (targets.empty()) GTEST_SKIP() << "no vector target runs here";
@@ -531,14 +532,20 @@ TEST(PairKernel, VectorKickMatchesTheReferenceKickOnEveryTarget) {
             reference_kick(reference, in, half_kicks, drift, first, r.end);
             int differing = 0;
             double vmax2 = 0.0;
+            Vec3 axis_max;  // of vx^2, vy^2, vz^2: the kick's bound on v^2
             for (std::size_t i = 0; i < n; ++i) {
               for (auto member :
                    {&KickArrays::x, &KickArrays::v, &KickArrays::w, &KickArrays::f, &KickArrays::t})
                 differing += (vector.*member)[i] == (reference.*member)[i] ? 0 : 1;
-              if (i >= first && i < r.end) vmax2 = std::max(vmax2, norm2(reference.v[i]));
+              if (i < first || i >= r.end) continue;
+              const Vec3 v = reference.v[i];
+              vmax2 = std::max(vmax2, norm2(v));
+              axis_max = {std::max(axis_max.x, v.x * v.x), std::max(axis_max.y, v.y * v.y),
+                          std::max(axis_max.z, v.z * v.z)};
             }
             EXPECT_EQ(differing, 0);
-            EXPECT_EQ(r.vmax2, drift ? vmax2 : 0.0);
+            EXPECT_EQ(r.vmax2, drift ? (axis_max.x + axis_max.y) + axis_max.z : 0.0);
+            EXPECT_GE(r.vmax2, drift ? vmax2 : 0.0);
             ++cases;
           }
   EXPECT_EQ(cases, 24 * static_cast<int>(targets.size()));
