@@ -350,22 +350,28 @@ KickResult KickLoop(const KickInput& in, std::size_t first, std::size_t last) {
     v2max[c] = hn::Zero(d);
   }
   auto nan = hn::FirstN(d, 0);
-  auto flat = [](auto* p, std::size_t i) { return &p[i].x; };
+  // The arrays as doubles, in locals: the compiler cannot tell that the stores leave `in` alone.
+  auto flat = [](auto* p) { return p ? &p->x : nullptr; };
+  double *const x = flat(in.position), *const vel = flat(in.velocity);
+  double *const omega = flat(in.angular_velocity), *const force = flat(in.force);
+  double* const torque = flat(in.torque);
+  const double *const external = flat(in.external_force), *const push = flat(in.drag_push);
+  const double *const shrink_of = in.drag_shrink, *const mass = in.mass;
+  const double *const inv_mass = in.inv_mass, *const inv_inertia = in.inv_inertia;
   std::size_t i = first;
   for (; i + lanes <= last; i += lanes) {
-    const V shrink = Drag ? hn::LoadU(d, in.drag_shrink + i) : hn::Zero(d);
-    const V cv_each = Alike ? cv_alike : hn::Mul(vhalf, hn::LoadU(d, in.inv_mass + i));
-    const V cw_each = Alike ? cw_alike : hn::Mul(vhalf, hn::LoadU(d, in.inv_inertia + i));
-    const V m_each = Alike ? hn::Zero(d) : hn::LoadU(d, in.mass + i);
+    const V shrink = Drag ? hn::LoadU(d, shrink_of + i) : hn::Zero(d);
+    const V cv_each = Alike ? cv_alike : hn::Mul(vhalf, hn::LoadU(d, inv_mass + i));
+    const V cw_each = Alike ? cw_alike : hn::Mul(vhalf, hn::LoadU(d, inv_inertia + i));
+    const V m_each = Alike ? hn::Zero(d) : hn::LoadU(d, mass + i);
     for (std::size_t c = 0; c < 3; ++c) {
-      const std::size_t at = c * lanes;
+      const std::size_t at = 3 * i + c * lanes;
       const V cv = Alike ? cv_alike : spread(cv_each, c);
       const V cw = Alike ? cw_alike : spread(cw_each, c);
-      const V f = hn::LoadU(d, flat(in.force, i) + at), t = hn::LoadU(d, flat(in.torque, i) + at);
-      V v = hn::LoadU(d, flat(in.velocity, i) + at);
-      V w = hn::LoadU(d, flat(in.angular_velocity, i) + at);
+      const V f = hn::LoadU(d, force + at), t = hn::LoadU(d, torque + at);
+      V v = hn::LoadU(d, vel + at), w = hn::LoadU(d, omega + at);
       if constexpr (Drag) {  // v = (v + (f + K U) cv) s
-        const V fu = hn::Add(f, hn::LoadU(d, flat(in.drag_push, i) + at));
+        const V fu = hn::Add(f, hn::LoadU(d, push + at));
         const V s = spread(shrink, c);
         for (int k = 0; k < HalfKicks; ++k) {
           v = hn::Mul(hn::Add(v, hn::Mul(fu, cv)), s);
@@ -377,19 +383,17 @@ KickResult KickLoop(const KickInput& in, std::size_t first, std::size_t last) {
           w = hn::Add(w, hn::Mul(t, cw));
         }
       }
-      hn::StoreU(v, d, flat(in.velocity, i) + at);
-      hn::StoreU(w, d, flat(in.angular_velocity, i) + at);
+      hn::StoreU(v, d, vel + at);
+      hn::StoreU(w, d, omega + at);
       if constexpr (Drift) {
-        double* x = flat(in.position, i) + at;
-        hn::StoreU(hn::Add(hn::LoadU(d, x), hn::Mul(v, dt)), d, x);
+        hn::StoreU(hn::Add(hn::LoadU(d, x + at), hn::Mul(v, dt)), d, x + at);
         const V v2 = hn::Mul(v, v);
         v2max[c] = hn::Max(v2max[c], v2);
         nan = hn::Or(nan, hn::IsNaN(v2));
         V weight = Alike ? weight_alike[c] : hn::Mul(g[c], spread(m_each, c));
-        if (in.external_force)
-          weight = hn::Add(weight, hn::LoadU(d, flat(in.external_force, i) + at));
-        hn::StoreU(weight, d, flat(in.force, i) + at);
-        hn::StoreU(hn::Zero(d), d, flat(in.torque, i) + at);
+        if (external) weight = hn::Add(weight, hn::LoadU(d, external + at));
+        hn::StoreU(weight, d, force + at);
+        hn::StoreU(hn::Zero(d), d, torque + at);
       }
     }
   }
