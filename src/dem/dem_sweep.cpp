@@ -388,16 +388,12 @@ void DemSystem::scalar_sweep(SweepThread& s) {
 
 void DemSystem::log_pairs(SweepThread& s, const PairBlock& pairs, bool uniform, Vec3* history) {
   // accumulate_pairs's additions, in its order, but those to deferred zones' pebbles logged.
-  const double* torque_j = uniform ? pairs.torque_i : pairs.torque_j;
+  const PairBlock::Vectors& torque_j = uniform ? pairs.torque_i : pairs.torque_j;
   for (std::uint32_t q = 0; q < pairs.touching; ++q) {
     const auto i = static_cast<std::uint32_t>(pairs.owner[q]);
     const auto j = static_cast<std::uint32_t>(pairs.partner[q]);
-    const double* h = pairs.history + 4 * q;
-    history[pairs.pair[q]] = Vec3{h[0], h[1], h[2]};
-    const double* fq = pairs.force + 4 * q;
-    const Vec3 force{fq[0], fq[1], fq[2]};
-    const Vec3 ti{pairs.torque_i[4 * q], pairs.torque_i[4 * q + 1], pairs.torque_i[4 * q + 2]};
-    const Vec3 tj{torque_j[4 * q], torque_j[4 * q + 1], torque_j[4 * q + 2]};
+    history[pairs.pair[q]] = pairs.history.at(q);
+    const Vec3 force = pairs.force.at(q), ti = pairs.torque_i.at(q), tj = torque_j.at(q);
     // x - y is x + (-y) in IEEE arithmetic: the logged negations add the same numbers.
     if (i < s.deferred_end)
       s.log[s.logged++] = ZoneAdd{i, force, -ti};

@@ -155,10 +155,13 @@ void TouchingPairs(const PairInput& in, std::uint32_t first, std::uint32_t last,
   prefetch.rest();
 }
 
-// Eight (or N) 3-vectors as padded [x y z 0] quadruples at out[0, 4 N).
-HWY_INLINE void StoreQuads(const V3& v, double* out) {
+// N 3-vectors into pairs t .. t + N - 1 of a block's array (whole vectors: the tail lanes land in
+// the slack).
+HWY_INLINE void StoreVectors(const V3& v, PairBlock::Vectors& out, std::uint32_t t) {
   const D d;
-  hn::StoreInterleaved4(v.x, v.y, v.z, hn::Zero(d), d, out);
+  hn::StoreU(v.x, d, out.x + t);
+  hn::StoreU(v.y, d, out.y + t);
+  hn::StoreU(v.z, d, out.z + t);
 }
 
 // Pass 2, over the touching pairs: the contact law. Uniform: every pebble has the same radius and
@@ -224,11 +227,11 @@ void TouchingLaw(const PairInput& in, PairBlock& out) {
 
     const V3 fpair = Add3(Scale(nrm, fn), ft);
     const V3 tq = Cross(nrm, ft);
-    StoreQuads(h, out.history + 4 * t);
-    StoreQuads(fpair, out.force + 4 * t);
-    StoreQuads(Scale(tq, ai), out.torque_i + 4 * t);
+    StoreVectors(h, out.history, t);
+    StoreVectors(fpair, out.force, t);
+    StoreVectors(Scale(tq, ai), out.torque_i, t);
     if constexpr (!Uniform)  // alike pebbles have a_i = a_j: torque_i serves both
-      StoreQuads(Scale(tq, aj), out.torque_j + 4 * t);
+      StoreVectors(Scale(tq, aj), out.torque_j, t);
   }
 }
 
@@ -306,19 +309,16 @@ void WallBlockKernel(const WallInput& in, WallBlock& out) {
 
 void AccumulateKernel(const PairBlock& pairs, bool uniform, Vec3* f, Vec3* t, Vec3* history) {
   // The additions of the scalar loop, in its order (list order).
-  const double* torque_j = uniform ? pairs.torque_i : pairs.torque_j;
+  const PairBlock::Vectors& torque_j = uniform ? pairs.torque_i : pairs.torque_j;
   for (std::uint32_t q = 0; q < pairs.touching; ++q) {
     const auto i = static_cast<std::size_t>(pairs.owner[q]);
     const auto j = static_cast<std::size_t>(pairs.partner[q]);
-    const double* force = pairs.force + 4 * q;
-    const double* ti = pairs.torque_i + 4 * q;
-    const double* tj = torque_j + 4 * q;
-    const double* h = pairs.history + 4 * q;
-    history[pairs.pair[q]] = Vec3{h[0], h[1], h[2]};
-    f[i] += Vec3{force[0], force[1], force[2]};
-    t[i] -= Vec3{ti[0], ti[1], ti[2]};
-    f[j] -= Vec3{force[0], force[1], force[2]};
-    t[j] -= Vec3{tj[0], tj[1], tj[2]};
+    const Vec3 force = pairs.force.at(q);
+    history[pairs.pair[q]] = pairs.history.at(q);
+    f[i] += force;
+    t[i] -= pairs.torque_i.at(q);
+    f[j] -= force;
+    t[j] -= torque_j.at(q);
   }
 }
 

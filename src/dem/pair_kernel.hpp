@@ -49,7 +49,7 @@ const std::string& simd_target_name(SimdTarget target);
 /// The touching pairs of one block and their results, in list order. Indices and separations are
 /// structure of arrays; the results are padded 3-vectors [x y z 0], ready for the accumulation.
 struct PairBlock {
-  static constexpr std::size_t capacity = 256;  ///< listed pairs per block (~46 KB of buffers)
+  static constexpr std::size_t capacity = 256;  ///< listed pairs per block (~42 KB of buffers)
   static constexpr std::size_t stride = capacity + 16;      // slack for whole-vector stores
   std::uint32_t touching = 0;                               ///< touching pairs in the block
   SimdTarget target = SimdTarget::automatic;                ///< the target that evaluated it
@@ -57,11 +57,16 @@ struct PairBlock {
   alignas(64) std::int64_t pair[stride];                    ///< list index k of each touching pair
   alignas(64) std::int64_t owner[stride], partner[stride];  ///< its i and j
   alignas(64) double dx[stride], dy[stride], dz[stride], dist2[stride];  ///< x_i - x_j
-  alignas(64) double history[4 * stride];   ///< updated tangential history
-  alignas(64) double force[4 * stride];     ///< force on i (on j: minus it)
-  alignas(64) double torque_i[4 * stride];  ///< a_i n x F_t (torque on i: minus it)
+  /// A 3-vector per touching pair, structure of arrays (whole-vector stores, no interleaving).
+  struct Vectors {
+    alignas(64) double x[stride], y[stride], z[stride];
+    Vec3 at(std::size_t q) const { return {x[q], y[q], z[q]}; }
+  };
+  Vectors history;   ///< updated tangential history
+  Vectors force;     ///< force on i (on j: minus it)
+  Vectors torque_i;  ///< a_i n x F_t (torque on i: minus it)
   /// a_j n x F_t (torque on j: minus it); not written for alike pebbles, where it equals torque_i.
-  alignas(64) double torque_j[4 * stride];
+  Vectors torque_j;
 };
 
 /// What the vector pass reads.

@@ -292,13 +292,12 @@ void compare_pair_blocks(SimdTarget target, const RandomPebbles& p, bool alike,
         ASSERT_EQ(block->partner[q], static_cast<std::int64_t>(j));
         const ContactResult c = pair_contact(law, p.body(i), p.body(j), start[k], law_dt);
         regimes.count(pair_kinematics(p.body(i), p.body(j)), start[k], c.history);
-        const double* torque_j = alike ? block->torque_i : block->torque_j;
-        auto at = [q](const double* a) { return Vec3{a[4 * q], a[4 * q + 1], a[4 * q + 2]}; };
+        const PairBlock::Vectors& torque_j = alike ? block->torque_i : block->torque_j;
         // The block holds a n x F_t, minus the torques on the bodies.
-        differing += same_vec(at(block->force), c.force) ? 0 : 1;
-        differing += same_vec(at(block->torque_i), -c.torque_i) ? 0 : 1;
-        differing += same_vec(at(torque_j), -c.torque_j) ? 0 : 1;
-        differing += same_vec(at(block->history), c.history) ? 0 : 1;
+        differing += same_vec(block->force.at(q), c.force) ? 0 : 1;
+        differing += same_vec(block->torque_i.at(q), -c.torque_i) ? 0 : 1;
+        differing += same_vec(torque_j.at(q), -c.torque_j) ? 0 : 1;
+        differing += same_vec(block->history.at(q), c.history) ? 0 : 1;
         f_ref[i] += c.force;
         t_ref[i] += c.torque_i;
         f_ref[j] -= c.force;
