@@ -46,8 +46,8 @@ SimdTarget resolve_simd_target(SimdTarget target);
 /// A name the user understands: "avx512", "scalar"... (of a resolved target).
 const std::string& simd_target_name(SimdTarget target);
 
-/// The touching pairs of one block and their results, in list order. Indices and separations are
-/// structure of arrays; the results are padded 3-vectors [x y z 0], ready for the accumulation.
+/// The touching pairs of one block and their results, in list order, structure of arrays: the
+/// indices, the separations and the results (3-vectors as x, y and z arrays).
 struct PairBlock {
   static constexpr std::size_t capacity = 256;  ///< listed pairs per block (~42 KB of buffers)
   static constexpr std::size_t stride = capacity + 16;      // slack for whole-vector stores
