@@ -85,23 +85,27 @@ class BlockPrefetch {
 
 // Lane e of the c-th vector of a lane group's interleaved x y z belongs to lane (c N + e) / 3 of
 // the group: lookup c spreads a vector of per-pebble numbers over the c-th vector of their Vec3s.
+// The indices are a constant table (the compiled targets have N = kMaxLanes lanes), so the kick
+// of each block of pebbles builds nothing.
+constexpr auto spread_lanes = [] {
+  std::array<std::array<std::int64_t, kMaxLanes>, 3> table{};
+  for (std::size_t c = 0; c < 3; ++c)
+    for (std::size_t e = 0; e < kMaxLanes; ++e)
+      table[c][e] = static_cast<std::int64_t>((c * kMaxLanes + e) / 3);
+  return table;
+}();
+
 struct Spread {
-  Spread() {
-    const D d;
-    const DI di;
-    const std::size_t lanes = hn::Lanes(d);
-    for (std::size_t c = 0; c < 3; ++c) {
-      HWY_ALIGN std::int64_t idx[kMaxLanes];
-      for (std::size_t e = 0; e < lanes; ++e)
-        idx[e] = static_cast<std::int64_t>((c * lanes + e) / 3);
-      at[c] = hn::IndicesFromVec(d, hn::Load(di, idx));
-    }
+  Spread()
+      : at{hn::SetTableIndices(D(), spread_lanes[0].data()),
+           hn::SetTableIndices(D(), spread_lanes[1].data()),
+           hn::SetTableIndices(D(), spread_lanes[2].data())} {
+    HWY_DASSERT(hn::Lanes(D()) == kMaxLanes);
   }
   V operator()(V per_pebble, std::size_t c) const {
     return hn::TableLookupLanes(per_pebble, at[c]);
   }
-  Index at[3] = {hn::IndicesFromVec(D(), hn::Zero(DI())), hn::IndicesFromVec(D(), hn::Zero(DI())),
-                 hn::IndicesFromVec(D(), hn::Zero(DI()))};
+  Index at[3];
 };
 
 // Pass 1, over the listed pairs [first, last): which touch. Their indices and separations are
