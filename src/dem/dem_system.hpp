@@ -47,7 +47,9 @@ struct DemSettings {
   Vec3 gravity{0.0, 0.0, -9.81};  ///< [m/s^2]
   double time_step = 0.0;         ///< [s]; 0: default_time_step_fraction * Rayleigh step
   double skin = 0.0;              ///< neighbour skin [m]; 0: 0.1 * smallest diameter
-  int sort_interval = 20;         ///< spatial re-sort every this many list builds (0: never)
+  /// Spatial re-sort every this many list builds, and at the first build after additions
+  /// (0: never).
+  int sort_interval = 20;
   /// The pair and wall loops' instruction set (dem/pair_kernel.hpp): `automatic` the best vector
   /// target of this CPU, `scalar` the scalar loop. All give the same numbers.
   SimdTarget simd = SimdTarget::automatic;

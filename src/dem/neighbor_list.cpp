@@ -255,26 +255,29 @@ void NeighborList::read_state(std::istream& is, std::size_t pebbles) {
       fail("checkpoint is corrupt: a neighbour list without offsets has {} partners",
            partners.size());
   } else {
-    if (offsets.size() != pebbles + 1)
-      fail("checkpoint is corrupt: neighbour offsets for {} pebbles, the state has {}",
-           offsets.size() - 1, pebbles);
-    if (reference.size() != pebbles)
+    // A list built before pebbles were added (a state written between DemSystem::add and the
+    // next step, which rebuilds it) covers the first pebbles only.
+    const std::size_t listed = offsets.size() - 1;
+    if (listed > pebbles)
+      fail("checkpoint is corrupt: neighbour offsets for {} pebbles, the state has {}", listed,
+           pebbles);
+    if (reference.size() != listed)
       fail("checkpoint is corrupt: {} neighbour reference positions for {} pebbles",
-           reference.size(), pebbles);
+           reference.size(), listed);
     if (offsets.front() != 0 || offsets.back() != partners.size())
       fail("checkpoint is corrupt: neighbour offsets run from {} to {}, the partners from 0 to {}",
            offsets.front(), offsets.back(), partners.size());
-    for (std::size_t i = 0; i < pebbles; ++i)  // monotone (hence all within the partners)
+    for (std::size_t i = 0; i < listed; ++i)  // monotone (hence all within the partners)
       if (offsets[i + 1] < offsets[i])
         fail("checkpoint is corrupt: neighbour offsets decrease at pebble {} ({} then {})", i,
              offsets[i], offsets[i + 1]);
-    for (std::size_t i = 0; i < pebbles; ++i) {
+    for (std::size_t i = 0; i < listed; ++i) {
       std::uint32_t previous = static_cast<std::uint32_t>(i);
       for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
-        // Half list: partners of i are j > i, ascending, and real pebbles.
-        if (partners[k] >= pebbles || partners[k] <= previous)
-          fail("checkpoint is corrupt: neighbour partner {} of pebble {} (of {} pebbles)",
-               partners[k], i, pebbles);
+        // Half list: partners of i are j > i, ascending, and listed pebbles.
+        if (partners[k] >= listed || partners[k] <= previous)
+          fail("checkpoint is corrupt: neighbour partner {} of pebble {} (of {} listed pebbles)",
+               partners[k], i, listed);
         previous = partners[k];
       }
     }

@@ -335,6 +335,51 @@ TEST(DemSystem, InsertionDoesNotEvaluateTheContactsOfPebblesAlreadyInAgain) {
   EXPECT_GT(std::abs(pa.angular_velocity[0].y), 0.0);  // friction acted
 }
 
+// Pebbles added to a bed come at the end of the arrays; the list build after the addition sorts
+// them into cell order (not only every sort_interval builds), or their partners would lie a
+// whole bed of indices away and the threads' deferred zones span the bed. A restart between
+// the addition and that build sorts there too, bit for bit.
+TEST(DemSystem, AddedPebblesAreSortedIntoTheBedAtTheNextListBuild) {
+  const geometry::Cavity cavity = geometry::Cavity::htr10_upright();
+  const auto make = [&] {
+    DemSystem sys(cavity, pebsim::testing::paper_settings(0.5, 0.2));
+    std::mt19937_64 rng(5);
+    sys.add(insert_lattice(cavity, {0.5, 1.2, 0.0}, 1800, PebbleSpec{}, rng, 0));
+    return sys;
+  };
+  // One lattice layer just below the bed (1.04 d apart: every pebble a list partner of one
+  // above it), added after the first builds.
+  std::mt19937_64 rng(6);
+  const ParticleSet layer =
+      insert_lattice(cavity, {0.4376, 0.44, 0.0}, 600, PebbleSpec{}, rng, 1800);
+  DemSystem a = make();
+  a.run(20);
+  const std::int64_t builds = a.neighbors().builds();
+  ASSERT_LT(builds % 20, 19);  // the next build is not a periodic sort
+  const std::size_t gap_before = a.neighbors().max_partner_gap();
+  a.add(layer);
+  std::stringstream state;  // written between the addition and the build
+  a.write_state(state);
+  a.run(1);
+  ASSERT_EQ(a.neighbors().builds(), builds + 1);
+  // The layer's pebbles sorted in: the list gap is about a layer of the bed, not the bed.
+  EXPECT_LT(a.neighbors().max_partner_gap(), 2 * gap_before);
+  EXPECT_LT(a.neighbors().max_partner_gap(), 1200u);
+  DemSystem c = make();
+  c.read_state(state);
+  c.run(1);
+  a.run(300);
+  c.run(300);
+  ASSERT_EQ(a.particles().size(), c.particles().size());
+  int differing = 0;
+  for (std::size_t i = 0; i < a.particles().size(); ++i) {
+    differing += a.particles().id[i] != c.particles().id[i];
+    differing += !same_bits(a.particles().position[i].z, c.particles().position[i].z);
+    differing += !same_bits(a.particles().velocity[i].x, c.particles().velocity[i].x);
+  }
+  EXPECT_EQ(differing, 0);
+}
+
 // The same for an exchange: new external forces change the step's force by the difference only.
 // invalidate() (what an exchange did before) re-evaluates the contacts and changes the run.
 TEST(DemSystem, NewExternalForcesDoNotEvaluateTheContactsAgain) {
