@@ -372,9 +372,10 @@ SECTIONS = {
 def stamp(pebsim, threads):
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
                             text=True).stdout.strip() or "unknown"
-    # docs/validation.md itself is rewritten section by section: not a local change of the code.
+    # docs/validation.md itself is rewritten section by section, and docs/images/ holds the runs'
+    # own figures: not local changes of the code.
     dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ".",
-                            ":(exclude)docs/validation.md"], cwd=ROOT,
+                            ":(exclude)docs/validation.md", ":(exclude)docs/images"], cwd=ROOT,
                            capture_output=True, text=True).stdout.strip()
     cpu = platform.processor() or platform.machine()
     try:
