@@ -288,11 +288,11 @@ bool DemSystem::update_neighbors(int moved) {
   }
   // Also at the first build after pebbles were added: they come at the end of the arrays, so
   // until a sort their partners lie a whole bed of indices away (the list gap, hence the threads'
-  // deferred zones, spans the bed). The test reads only the list and the pebbles (a checkpoint
+  // deferred zones, spans the bed). The rule reads only the list and the pebbles (a checkpoint
   // holds both), so a restart sorts at the same builds.
-  const bool grown = list_.pebble_count() != particles_.size();
-  const bool sort =
-      settings_.sort_interval > 0 && (list_.builds() % settings_.sort_interval == 0 || grown);
+  const bool count_changed = list_.pebble_count() != particles_.size();
+  const bool sort = settings_.sort_interval > 0 &&
+                    (list_.builds() % settings_.sort_interval == 0 || count_changed);
   if (sort && !rebuild_every_step_) {
     const double r_max = *std::max_element(particles_.radius.begin(), particles_.radius.end());
     std::vector<std::size_t> order =
