@@ -406,30 +406,41 @@ void DemSystem::log_pairs(SweepThread& s, const PairBlock& pairs, bool uniform, 
   }
 }
 
-void DemSystem::add_deferred(SweepThread& s) {
-  // Thread q's contributions come from pairs under its pebbles, which precede this thread's: in
-  // thread order, then its own, every pebble of the zone sums its pairs in list order, as one
-  // thread does whatever the split.
-  for (int q = 0; q <= s.tid; ++q) {
+void DemSystem::add_deferred(int zone, std::size_t lo, std::size_t hi, Vec3* f, Vec3* t) const {
+  // Thread q's contributions come from pairs under its pebbles, which precede the zone's
+  // thread's: in thread order, then that thread's own, every pebble of the zone sums its pairs in
+  // list order, as one thread does whatever the split (and whichever thread adds them).
+  for (int q = 0; q <= zone; ++q) {
     const ZoneLog& log = zone_logs_[q];
     for (std::size_t r = 0; r < log.size; ++r) {
       const ZoneAdd& a = log.adds[r];
-      if (a.pebble >= s.first && a.pebble < s.deferred_end) {
-        s.f[a.pebble] += a.force;
-        s.t[a.pebble] += a.torque;
+      if (a.pebble >= lo && a.pebble < hi) {
+        f[a.pebble] += a.force;
+        t[a.pebble] += a.torque;
       }
     }
   }
 }
 
 template <int half_kicks, bool drift>
-void DemSystem::finish_deferred(SweepThread& s, const SweepInput& in) {
-  add_deferred(s);
-  add_walls(s, s.first, s.deferred_end, in.vector_kernel ? &in.walls : nullptr);
+void DemSystem::finish_zone(SweepThread& s, const SweepInput& in, int zone, std::size_t lo,
+                            std::size_t hi) {
+  add_deferred(zone, lo, hi, s.f, s.t);
+  add_walls(s, lo, hi, in.vector_kernel ? &in.walls : nullptr);
   if constexpr (half_kicks > 0) {
     const KickInput* vector = s.kick.target == SimdTarget::scalar ? nullptr : &s.kick;
-    s.vmax2 = std::max(s.vmax2, kick_pebbles<half_kicks, drift>(s.first, s.deferred_end, vector));
+    s.vmax2 = std::max(s.vmax2, kick_pebbles<half_kicks, drift>(lo, hi, vector));
   }
+}
+
+template <int half_kicks, bool drift>
+void DemSystem::finish_deferred(SweepThread& s, const SweepInput& in) {
+  // Zone q's first half goes to thread q - 1, its second to thread q: no thread waits at the
+  // step's end while another finishes a whole zone (thread 0 has none of its own).
+  const auto middle = [&](int q) { return split_[q] + (deferred_end_[q] - split_[q]) / 2; };
+  if (s.tid > 0) finish_zone<half_kicks, drift>(s, in, s.tid, middle(s.tid), s.deferred_end);
+  if (s.tid + 1 < in.threads)
+    finish_zone<half_kicks, drift>(s, in, s.tid + 1, split_[s.tid + 1], middle(s.tid + 1));
 }
 
 template <int half_kicks, bool drift>

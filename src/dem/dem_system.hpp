@@ -262,10 +262,15 @@ class DemSystem {
   /// for the other threads before it adds and kicks its deferred pebbles.
   template <int half_kicks, bool drift>
   void sweep_thread(SweepThread& s, const SweepInput& in, TeamBarrier& barrier);
-  /// The rest of a sweep of more than one thread, after its middle barrier: the deferred zone's
-  /// pebbles get what every thread logged for them (add_deferred), their walls and their kick.
+  /// The rest of a sweep of more than one thread, after its middle barrier: the deferred zones'
+  /// pebbles, each zone shared by its thread (the second half) and the thread before it (the
+  /// first half), as finish_zone.
   template <int half_kicks, bool drift>
   void finish_deferred(SweepThread& s, const SweepInput& in);
+  /// Pebbles [lo, hi) of thread `zone`'s deferred zone, on thread s: what every thread logged for
+  /// them (add_deferred), their walls and their kick.
+  template <int half_kicks, bool drift>
+  void finish_zone(SweepThread& s, const SweepInput& in, int zone, std::size_t lo, std::size_t hi);
   /// The serial end of a sweep: fails on a pebble with too many partners; the wall force.
   void finish_sweep(bool too_many_partners);
   /// Up to `steps` whole steps (a sweep with the closing and opening kicks each) in one
@@ -302,9 +307,9 @@ class DemSystem {
   /// Adds a block's pairs (evaluated into `pairs`) as accumulate_pairs does, but logs the
   /// contributions to pebbles of deferred zones (the thread's own and later threads') instead.
   void log_pairs(SweepThread& s, const PairBlock& pairs, bool uniform, Vec3* history);
-  /// Adds to the thread's deferred pebbles what every thread logged for them, in thread order
-  /// (so in the order of the pairs' lower pebbles, the list's order).
-  void add_deferred(SweepThread& s);
+  /// Adds to pebbles [lo, hi) of thread `zone`'s deferred zone what every thread logged for them,
+  /// in thread order (so in the order of the pairs' lower pebbles, the list's order).
+  void add_deferred(int zone, std::size_t lo, std::size_t hi, Vec3* f, Vec3* t) const;
   /// `half_kicks` half kicks of the velocities of pebbles [first, last), then with `drift` the
   /// drift and the body forces; returns the largest v^2 of the drift, or the vector kick's bound
   /// on it (infinite on NaN). With `vector` (kick_input) whole vectors of pebbles by
