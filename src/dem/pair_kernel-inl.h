@@ -303,9 +303,16 @@ HWY_INLINE void ClearLost(Vec3* history, M lost, std::size_t count, const Index*
   if (count == lanes) {  // the three vectors of the lanes' interleaved x y z
     const V lost_v = hn::VecFromMask(d, lost);
     double* h = &history->x;
-    for (std::size_t c = 0; c < 3; ++c)
-      hn::BlendedStore(hn::Zero(d), hn::MaskFromVec(hn::TableLookupLanes(lost_v, spread[c])), d,
-                       h + c * lanes);
+    for (std::size_t c = 0; c < 3; ++c) {
+      const M zero = hn::MaskFromVec(hn::TableLookupLanes(lost_v, spread[c]));
+#if HWY_ARCH_X86 && HWY_TARGET == HWY_AVX3
+      hn::BlendedStore(hn::Zero(d), zero, d, h + c * lanes);  // a masked store is one instruction
+#else
+      // Loaded, blended and stored whole (the lines are this thread's own): AVX2's masked store
+      // (vmaskmovpd) is slow on AMD Zen 2, +5 % DenseBed on one thread without it.
+      hn::StoreU(hn::IfThenZeroElse(zero, hn::LoadU(d, h + c * lanes)), d, h + c * lanes);
+#endif
+    }
     return;
   }
   HWY_ALIGN std::int64_t bits[kMaxLanes];
