@@ -142,6 +142,18 @@ HWY_INLINE V3 GatherVec3(const Vec3* base, VI i3, const T* index) {
   return GatherVec3(base, i3);
 }
 
+// The indices p[0, count) padded with p[0] to a whole vector, for the per-lane loads of a tail:
+// written element by element (a vector store read back lane by lane waits for the store), none
+// for count 0 (a whole vector reads its indices where they lie).
+template <typename T>
+struct PaddedIndices {
+  PaddedIndices(const T* p, std::size_t count) {
+    if (count > 0)
+      for (std::size_t l = 0; l < kMaxLanes; ++l) at[l] = p[l < count ? l : 0];
+  }
+  T at[kMaxLanes];
+};
+
 // The owners of a vector of pairs (ascending, from the half list) mostly span fewer pebbles than
 // lanes: then their Vec3 come from one contiguous load and a permutation instead of a gather.
 struct OwnerRun {

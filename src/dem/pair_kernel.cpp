@@ -131,9 +131,16 @@ void TouchingPairs(const PairInput& in, std::uint32_t first, std::uint32_t last,
     const VI j = LoadIndices(in.partner + k, count, owners[0]);
     const M valid = hn::FirstN(d, count);
     const OwnerRun run = MakeOwnerRun(owners[0], owners[count - 1], i);
-    const bool whole = count == lanes;  // per-lane loads need every lane's index
-    const V3 xi = OwnerVec3(in.position, in.pebbles, run, Times3(i), whole ? owners : nullptr);
-    const V3 xj = GatherVec3(in.position, Times3(j), whole ? in.partner + k : nullptr);
+    // Per-lane loads need every lane's index: a tail's padded ones (PaddedIndices).
+    V3 xi, xj;
+    if (count == lanes) {
+      xi = OwnerVec3(in.position, in.pebbles, run, Times3(i), owners);
+      xj = GatherVec3(in.position, Times3(j), in.partner + k);
+    } else {
+      const PaddedIndices<std::uint32_t> ti(owners, count), tj(in.partner + k, count);
+      xi = OwnerVec3(in.position, in.pebbles, run, Times3(i), ti.at);
+      xj = GatherVec3(in.position, Times3(j), tj.at);
+    }
     const V ri = Uniform ? ru : hn::GatherIndex(d, in.radius, i);
     const V rj = Uniform ? ru : hn::GatherIndex(d, in.radius, j);
     const V3 sep = Sub3(xi, xj);
@@ -200,10 +207,12 @@ void TouchingLaw(const PairInput& in, PairBlock& out) {
     const V overlap = hn::Sub(rsum, dist);
     const V ai = hn::Sub(ri, hn::Mul(half, overlap)), aj = hn::Sub(rj, hn::Mul(half, overlap));
     const OwnerRun run = MakeOwnerRun(out.owner[t], out.owner[t + count - 1], i);
-    // Per-lane loads need every lane's index (tails: the gathers).
-    const bool whole = count == lanes;
-    const std::int64_t* own = whole ? out.owner + t : nullptr;
-    const std::int64_t* par = whole ? out.partner + t : nullptr;
+    // Per-lane loads need every lane's index: a tail's padded ones (PaddedIndices).
+    const bool tail = count < lanes;
+    const PaddedIndices<std::int64_t> ti(out.owner + t, tail ? count : 0),
+        tj(out.partner + t, tail ? count : 0), tk(out.pair + t, tail ? count : 0);
+    const std::int64_t* own = tail ? ti.at : out.owner + t;
+    const std::int64_t* par = tail ? tj.at : out.partner + t;
     const V3 vi = OwnerVec3(in.velocity, in.pebbles, run, i3, own);
     const V3 vj = GatherVec3(in.velocity, j3, par);
     const V3 wi = OwnerVec3(in.angular_velocity, in.pebbles, run, i3, own);
@@ -212,7 +221,7 @@ void TouchingLaw(const PairInput& in, PairBlock& out) {
     const V vn = Dot(vrel, nrm);
     const V3 vt = Sub3(vrel, Scale(nrm, vn));
 
-    V3 h = GatherVec3(in.history, Times3(k), whole ? out.pair + t : nullptr);
+    V3 h = GatherVec3(in.history, Times3(k), tail ? tk.at : out.pair + t);
     // R* = ri rj / (ri + rj), m* = mi mj / (mi + mj), with one division.
     V reff, meff;
     if constexpr (Uniform) {
@@ -264,14 +273,22 @@ void Walls(const WallInput& in, WallBlock& out) {
     const V ri = Uniform ? hn::Set(d, in.uniform_radius) : hn::GatherIndex(d, in.radius, i);
     const V mi = Uniform ? hn::Set(d, in.uniform_mass) : hn::GatherIndex(d, in.mass, i);
     const V ai = hn::Sub(ri, overlap);
-    const std::uint32_t* pebbles = count == lanes ? out.pebble.data() + q : nullptr;
+    // Per-lane loads, never a hardware gather (slow on AMD: microcoded on Zen 2): the pebbles
+    // where they lie (a tail's padded), the history slots of the lanes (-1, none: slot 0, its
+    // spring zeroed below).
+    const PaddedIndices<std::uint32_t> tail(out.pebble.data() + q, count < lanes ? count : 0);
+    std::int32_t slot_index[kMaxLanes];
+    for (std::size_t l = 0; l < lanes; ++l)
+      slot_index[l] = l < count ? std::max(out.slot[q + l], std::int32_t{0}) : 0;
+    const std::uint32_t* pebbles = count == lanes ? out.pebble.data() + q : tail.at;
     const V3 vi = GatherVec3(in.velocity, i3, pebbles);
     const V3 wi = GatherVec3(in.angular_velocity, i3, pebbles);
     const V3 vrel = Sub3(vi, Cross(Scale(wi, ai), nrm));
     const V vn = Dot(vrel, nrm);
     const V3 vt = Sub3(vrel, Scale(nrm, vn));
     // A contact without a slot starts its spring afresh.
-    const V3 slots = GatherVec3(in.history, Times3(hn::IfThenElseZero(has_slot_i, slot)));
+    const V3 slots =
+        GatherVec3(in.history, Times3(hn::IfThenElseZero(has_slot_i, slot)), slot_index);
     V3 h{hn::IfThenElseZero(has_slot, slots.x), hn::IfThenElseZero(has_slot, slots.y),
          hn::IfThenElseZero(has_slot, slots.z)};
     V3 ft;
