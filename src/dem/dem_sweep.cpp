@@ -255,8 +255,8 @@ void DemSystem::add_walls(SweepThread& s, std::size_t i0, std::size_t i1, const 
   // chains), then added.
   WallBlock& hits = wall_blocks_[s.tid];
   hits.clear();
-  for (std::size_t i = i0; i < i1; ++i)
-    if (near_wall_[i]) find_wall_hits(i, hits);
+  const auto [first, last] = wall_candidates(i0, i1);
+  for (const std::uint32_t* i = first; i != last; ++i) find_wall_hits(*i, hits);
   if (hits.size() == 0) return;
   if (walls)
     evaluate_wall_block(*walls, hits);
@@ -275,14 +275,13 @@ void DemSystem::vector_sweep(SweepThread& s, const PairInput& pairs, const WallI
   PairBlock& block = pair_blocks_[s.tid];
   PairInput block_input = pairs;  // with this thread's prefetch range
   static_assert(PairBlock::capacity >= max_partners, "a pebble's partners must fit a block");
+  if (list_.max_partner_count() > max_partners) s.too_many_partners = true;  // reported after
   for (std::size_t i0 = s.first; i0 < s.last;) {
-    std::size_t i1 = i0;
-    while (i1 < s.last && off[i1 + 1] - off[i0] <= PairBlock::capacity) {
-      if (off[i1 + 1] - off[i1] > max_partners) s.too_many_partners = true;
-      ++i1;
-    }
+    // The most pebbles from i0 on whose listed pairs fit: the offsets ascend.
+    const std::uint32_t* end = std::upper_bound(off + i0 + 1, off + s.last + 1,
+                                                off[i0] + std::uint32_t{PairBlock::capacity});
+    const std::size_t i1 = static_cast<std::size_t>(end - off) - 1;
     if (i1 == i0) {  // one pebble with more partners than a block holds: a blown-up bed
-      s.too_many_partners = true;
       ++i0;
       continue;
     }
@@ -294,12 +293,12 @@ void DemSystem::vector_sweep(SweepThread& s, const PairInput& pairs, const WallI
     block_input.prefetch_own_last = s.last;
     // The wall slots of the next block's pebbles near a wall (a sparse pattern the hardware
     // does not follow).
-    for (std::size_t i = i1; i < std::min(s.last, i1 + (i1 - i0)); ++i)
-      if (near_wall_[i]) {
-        __builtin_prefetch(wall_feature_.data() + i * max_wall_contacts, 1);
-        __builtin_prefetch(wall_history_.data() + i * max_wall_contacts, 1);
-        __builtin_prefetch(wall_history_.data() + i * max_wall_contacts + 3, 1);
-      }
+    const auto [near, near_end] = wall_candidates(i1, std::min(s.last, i1 + (i1 - i0)));
+    for (const std::uint32_t* i = near; i != near_end; ++i) {
+      __builtin_prefetch(wall_feature_.data() + *i * max_wall_contacts, 1);
+      __builtin_prefetch(wall_history_.data() + *i * max_wall_contacts, 1);
+      __builtin_prefetch(wall_history_.data() + *i * max_wall_contacts + 3, 1);
+    }
     evaluate_pair_block(block_input, i0, i1, block);
     if (i0 < s.deferred_end || i1 > s.tail_first)
       log_pairs(s, block, pairs.uniform, pairs.history);

@@ -333,14 +333,21 @@ void DemSystem::find_wall_candidates() {
   // Until the next rebuild no pebble moves more than skin / 2, so only pebbles within radius +
   // skin of a wall now can touch one before then; the others skip the wall search.
   const std::size_t n = particles_.size();
-  near_wall_.assign(n, 0);
+  std::vector<std::uint8_t> near(n, 0);
 #pragma omp parallel for schedule(static) if (n >= parallel_threshold)
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint8_t near = 0;
+  for (std::size_t i = 0; i < n; ++i)
     cavity_.for_each_contact(particles_.position[i], particles_.radius[i] + settings_.skin,
-                             [&](const geometry::WallContact&) { near = 1; });
-    near_wall_[i] = near;
-  }
+                             [&](const geometry::WallContact&) { near[i] = 1; });
+  wall_candidates_.clear();
+  for (std::size_t i = 0; i < n; ++i)
+    if (near[i]) wall_candidates_.push_back(static_cast<std::uint32_t>(i));
+}
+
+std::pair<const std::uint32_t*, const std::uint32_t*> DemSystem::wall_candidates(
+    std::size_t i0, std::size_t i1) const {
+  const std::uint32_t *begin = wall_candidates_.data(), *end = begin + wall_candidates_.size();
+  const std::uint32_t* first = std::lower_bound(begin, end, i0);
+  return {first, std::lower_bound(first, end, i1)};
 }
 
 SimdTarget DemSystem::simd_target() const {

@@ -378,9 +378,14 @@ class DemSystem {
   std::vector<double> temperature_;                // per pebble, only with a friction table [K]
   double rayleigh_step_ = 0.0;
   NeighborList list_;
-  std::vector<int> wall_feature_;        // max_wall_contacts slots per pebble, -1 = free
-  std::vector<Vec3> wall_history_;       // tangential history per slot
-  std::vector<std::uint8_t> near_wall_;  // within radius + skin of a wall at the last list build
+  std::vector<int> wall_feature_;   // max_wall_contacts slots per pebble, -1 = free
+  std::vector<Vec3> wall_history_;  // tangential history per slot
+  // The pebbles within radius + skin of a wall at the last list build, ascending: the sweep's
+  // wall search visits only them (no per-pebble branch).
+  std::vector<std::uint32_t> wall_candidates_;
+  /// wall_candidates_ in [i0, i1).
+  std::pair<const std::uint32_t*, const std::uint32_t*> wall_candidates(std::size_t i0,
+                                                                        std::size_t i1) const;
   // Per thread: its contributions to the pebbles of deferred zones, in its sweep's order, sized
   // at each split for every listed pair that can contribute (so no allocation in the sweep).
   struct ZoneLog {

@@ -153,14 +153,15 @@ void NeighborList::fill(const std::vector<Vec3>& position, const std::vector<dou
   for (int t = 0; t < threads; ++t)
     if (first_of[t] < n)
       std::copy(found[t].begin(), found[t].end(), partners_.begin() + offsets_[first_of[t]]);
-  find_max_gap();
+  find_extents();
   reference_ = position;
   ++builds_;
 }
 
-void NeighborList::find_max_gap() {
-  max_gap_ = 0;
+void NeighborList::find_extents() {
+  max_gap_ = 0, max_count_ = 0;
   for (std::size_t i = 0; i + 1 < offsets_.size(); ++i) {
+    max_count_ = std::max<std::size_t>(max_count_, offsets_[i + 1] - offsets_[i]);
     if (offsets_[i + 1] > offsets_[i])  // partners sorted: the last is the farthest
       max_gap_ = std::max<std::size_t>(max_gap_, partners_[offsets_[i + 1] - 1] - i);
   }
@@ -295,7 +296,7 @@ void NeighborList::read_state(std::istream& is, std::size_t pebbles) {
   partners_ = std::move(partners);
   history_ = std::move(history);
   reference_ = std::move(reference);
-  find_max_gap();
+  find_extents();
 }
 
 std::size_t NeighborList::memory_bytes() const {

@@ -47,6 +47,8 @@ class NeighborList {
   std::int64_t builds() const { return builds_; }
   /// Largest j - i over the listed pairs (i < j).
   std::size_t max_partner_gap() const { return max_gap_; }
+  /// The most partners listed under one pebble.
+  std::size_t max_partner_count() const { return max_count_; }
   /// Partners of i are partners()[offsets()[i] .. offsets()[i+1]).
   const std::vector<std::uint32_t>& offsets() const { return offsets_; }
   const std::vector<std::uint32_t>& partners() const { return partners_; }
@@ -71,7 +73,8 @@ class NeighborList {
  private:
   void bin(const std::vector<Vec3>& position, double cell_size);
   void fill(const std::vector<Vec3>& position, const std::vector<double>& radius);
-  void find_max_gap();
+  /// max_gap_ and max_count_ of the list.
+  void find_extents();
   int cell_of(const Vec3& p) const;
 
   double skin_;
@@ -85,7 +88,7 @@ class NeighborList {
   std::vector<Vec3> history_;
   std::vector<Vec3> reference_;
   std::int64_t builds_ = 0;
-  std::size_t max_gap_ = 0;
+  std::size_t max_gap_ = 0, max_count_ = 0;
 };
 
 }  // namespace pebsim::dem
