@@ -580,3 +580,26 @@ TEST(ThreadSpeeds, GivesTheFasterThreadMoreWorkAndFollowsAChange) {
   speeds.fix({0.3, 0.7});
   EXPECT_EQ(speeds.next_shares(2), (std::vector<double>{0.3, 0.7}));
 }
+
+// A blown-up bed (here 200 pebbles crammed into a 2 cm cube, each listing all the others) is a
+// typed error after the first sweep, on the vector kernel and on the scalar loop, instead of a
+// sweep that reads past its buffers.
+TEST(DemSystem, APebbleWithMoreListPartnersThanABedAllowsIsATypedError) {
+  for (const SimdTarget simd : {SimdTarget::automatic, SimdTarget::scalar}) {
+    DemSettings s = pebsim::testing::paper_settings(0.5, 0.2);
+    s.simd = simd;
+    ParticleSet p;
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(-0.01, 0.01);
+    for (int i = 0; i < 200; ++i) p.add(i, {u(rng), u(rng), 1.0 + u(rng)}, 0.03, 1857.0);
+    DemSystem sys(pebsim::testing::big_box(), s, p);
+    try {
+      sys.run(1);
+      ADD_FAILURE() << "no error, simd " << static_cast<int>(simd);
+    } catch (const DemError& e) {
+      EXPECT_EQ(e.cause(), DemError::Cause::too_many_neighbours);
+      EXPECT_NE(std::string(e.what()).find("more than 128 neighbours"), std::string::npos)
+          << e.what();
+    }
+  }
+}
