@@ -150,16 +150,18 @@ void TouchingPairs(const PairInput& in, std::uint32_t first, std::uint32_t last,
     // Compressed in registers by one permutation (compact_lanes) and stored whole: a compressing
     // store to memory (CompressStore on AVX-512) is microcoded and slow on AMD Zen 4, and GCC
     // copies the table of Highway's 64-bit Compress onto the stack at every call.
-    const Packer pack(touch);
-    const std::uint32_t t = touching;
-    hn::StoreU(pack(hn::Add(lane_number, hn::Set(di, std::int64_t{k}))), di, out.pair + t);
-    hn::StoreU(pack(i), di, out.owner + t);
-    hn::StoreU(pack(j), di, out.partner + t);
-    hn::StoreU(pack(sep.x), d, out.dx + t);
-    hn::StoreU(pack(sep.y), d, out.dy + t);
-    hn::StoreU(pack(sep.z), d, out.dz + t);
-    hn::StoreU(pack(dist2), d, out.dist2 + t);
-    touching += pack.count;
+    if (!hn::AllFalse(d, touch)) {  // a loose bed's vectors mostly touch nowhere
+      const Packer pack(touch);
+      const std::uint32_t t = touching;
+      hn::StoreU(pack(hn::Add(lane_number, hn::Set(di, std::int64_t{k}))), di, out.pair + t);
+      hn::StoreU(pack(i), di, out.owner + t);
+      hn::StoreU(pack(j), di, out.partner + t);
+      hn::StoreU(pack(sep.x), d, out.dx + t);
+      hn::StoreU(pack(sep.y), d, out.dy + t);
+      hn::StoreU(pack(sep.z), d, out.dz + t);
+      hn::StoreU(pack(dist2), d, out.dist2 + t);
+      touching += pack.count;
+    }
     ClearLost(in.history + k, hn::AndNot(touch, valid), count, spread.at);
   }
   out.touching = touching;
