@@ -23,21 +23,21 @@ WallProfile::WallProfile(std::vector<RZ> points) : points_(std::move(points)) {
            points_[i].z);
   }
   const int ns = segment_count();
-  seg_length_.resize(ns);
-  seg_tr_.resize(ns);
-  seg_tz_.resize(ns);
+  segments_.resize(ns);
   for (int s = 0; s < ns; ++s) {
+    Segment& g = segments_[s];
     const double dr = points_[s + 1].r - points_[s].r, dz = points_[s + 1].z - points_[s].z;
-    seg_length_[s] = std::hypot(dr, dz);
-    seg_tr_[s] = dr / seg_length_[s];
-    seg_tz_[s] = dz / seg_length_[s];
+    g.r = points_[s].r, g.z = points_[s].z;
+    g.length = std::hypot(dr, dz);
+    g.tr = dr / g.length;
+    g.tz = dz / g.length;
   }
-  convex_vertex_.assign(points_.size(), false);
   for (int v = 1; v < ns; ++v) {
     // Walking up the profile the cavity lies to the left (smaller r). The solid corner juts into
     // the cavity when the path turns right (towards larger r), i.e. cross(t_prev, t_next) < 0.
-    const double c = seg_tr_[v - 1] * seg_tz_[v] - seg_tz_[v - 1] * seg_tr_[v];
-    convex_vertex_[v] = c < 0.0;
+    const Segment &before = segments_[v - 1], &after = segments_[v];
+    segments_[v].convex_start = before.tr * after.tz - before.tz * after.tr < 0.0;
+    segments_[v].previous_length = before.length;
   }
   auto by_r = [](const RZ& a, const RZ& b) { return a.r < b.r; };
   r_max_ = std::max_element(points_.begin(), points_.end(), by_r)->r;

@@ -55,8 +55,17 @@ class WallProfile {
   double radius_at_segment(int s, double z) const;
 
   std::vector<RZ> points_;
-  std::vector<double> seg_length_, seg_tr_, seg_tz_;  // unit tangent of each segment
-  std::vector<bool> convex_vertex_;  // interior vertex whose solid corner points into the cavity
+  /// What the contact search reads of segment s, in one place (a pebble near a wall tests every
+  /// segment each step).
+  struct Segment {
+    double r = 0.0, z = 0.0;    ///< its first point
+    double tr = 0.0, tz = 0.0;  ///< unit tangent
+    double length = 0.0;
+    double previous_length = 0.0;  ///< of segment s - 1 (0 for the first)
+    bool convex_start = false;     ///< its first point is an interior vertex whose solid
+                                   ///< corner points into the cavity
+  };
+  std::vector<Segment> segments_;
   double r_max_ = 0.0, r_min_ = 0.0;
 };
 
@@ -66,18 +75,17 @@ void WallProfile::for_each_contact(double r, double z, double reach, Emit&& emit
   // Projection parameter per segment is needed for the vertex rule; keep it in a small loop.
   double prev_t = 0.0;  // projection onto the previous segment (length units), for vertex tests
   for (int s = 0; s < ns; ++s) {
-    const RZ& a = points_[s];
-    const double dr = r - a.r, dz = z - a.z;
-    const double t = dr * seg_tr_[s] + dz * seg_tz_[s];
-    const double len = seg_length_[s];
+    const Segment& g = segments_[s];
+    const double dr = r - g.r, dz = z - g.z;
+    const double t = dr * g.tr + dz * g.tz;
     // Vertex s (between segment s-1 and s): contact when both project onto it.
-    if (s > 0 && convex_vertex_[s] && prev_t >= seg_length_[s - 1] && t <= 0.0) {
+    if (g.convex_start && prev_t >= g.previous_length && t <= 0.0) {
       const double d = std::sqrt(dr * dr + dz * dz);
       if (d < reach && d > 0.0) emit(ProfileContact{ns + s, d, dr / d, dz / d});
     }
-    if (t > 0.0 && t < len) {
+    if (t > 0.0 && t < g.length) {
       // Inward normal of a segment: tangent rotated so that it points to smaller r.
-      const double nr = -seg_tz_[s], nz = seg_tr_[s];
+      const double nr = -g.tz, nz = g.tr;
       const double d = dr * nr + dz * nz;  // signed: positive inside the cavity
       if (d < reach) emit(ProfileContact{s, d, nr, nz});
     }
