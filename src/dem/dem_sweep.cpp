@@ -225,6 +225,9 @@ DemSystem::SweepThread DemSystem::begin_thread(int threads, bool initialised) {
   s.tail_first = threads > 1 ? tail_first_[s.tid] : s.last;
   if (threads > 1) s.log = zone_logs_[s.tid].adds.data();
   s.kicked = s.first;
+  // A pebble with more partners than a sound bed allows (a blown-up bed): reported after the
+  // sweep, found once per list for both kernels (the loops only keep within their buffers).
+  s.too_many_partners = list_.max_partner_count() > max_partners;
   kick_input(s.kick);
   if (!initialised)  // nobody else adds into this thread's pebbles in place
     for (std::size_t i = s.first; i < s.last; ++i) {
@@ -275,7 +278,6 @@ void DemSystem::vector_sweep(SweepThread& s, const PairInput& pairs, const WallI
   PairBlock& block = pair_blocks_[s.tid];
   PairInput block_input = pairs;  // with this thread's prefetch range
   static_assert(PairBlock::capacity >= max_partners, "a pebble's partners must fit a block");
-  if (list_.max_partner_count() > max_partners) s.too_many_partners = true;  // reported after
   for (std::size_t i0 = s.first; i0 < s.last;) {
     // The most pebbles from i0 on whose listed pairs fit: the offsets ascend.
     const std::uint32_t* end = std::upper_bound(off + i0 + 1, off + s.last + 1,
@@ -337,7 +339,6 @@ void DemSystem::scalar_pairs(SweepThread& s, std::size_t i0, std::size_t i1) {
       touching[count] = k;
       count += spheres_touch(bi.position, bi.radius, x[j], rad[j]) ? 1u : 0u;
     }
-    if (end - begin > max_partners) s.too_many_partners = true;  // reported after the sweep
     // Pass 2: the reference contact on the touching pairs only; the others lose their history.
     std::uint32_t next_touching = 0;
     for (std::uint32_t k = begin; k < end; ++k) {
