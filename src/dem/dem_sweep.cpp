@@ -253,12 +253,12 @@ void DemSystem::kick_block(SweepThread& s, std::size_t i1) {
   }
 }
 
-void DemSystem::add_walls(SweepThread& s, std::size_t i0, std::size_t i1, const WallInput* walls) {
+void DemSystem::add_walls(SweepThread& s, const std::uint32_t* first, const std::uint32_t* last,
+                          const WallInput* walls) {
   // Found, evaluated back to back (independent contacts in a row overlap their square-root
   // chains), then added.
   WallBlock& hits = wall_blocks_[s.tid];
   hits.clear();
-  const auto [first, last] = wall_candidates(i0, i1);
   for (const std::uint32_t* i = first; i != last; ++i) find_wall_hits(*i, hits);
   if (hits.size() == 0) return;
   if (walls)
@@ -278,6 +278,9 @@ void DemSystem::vector_sweep(SweepThread& s, const PairInput& pairs, const WallI
   PairBlock& block = pair_blocks_[s.tid];
   PairInput block_input = pairs;  // with this thread's prefetch range
   static_assert(PairBlock::capacity >= max_partners, "a pebble's partners must fit a block");
+  // The wall candidates from the block's first pebble on, past the deferred zone (its walls come
+  // after the barrier); the blocks ascend, so a short walk finds each block's.
+  const std::uint32_t* wall_at = wall_candidates(s.deferred_end, s.deferred_end).first;
   for (std::size_t i0 = s.first; i0 < s.last;) {
     // The most pebbles from i0 on whose listed pairs fit: the offsets ascend.
     const std::uint32_t* end = std::upper_bound(off + i0 + 1, off + s.last + 1,
@@ -295,8 +298,9 @@ void DemSystem::vector_sweep(SweepThread& s, const PairInput& pairs, const WallI
     block_input.prefetch_own_last = s.last;
     // The wall slots of the next block's pebbles near a wall (a sparse pattern the hardware
     // does not follow).
-    const auto [near, near_end] = wall_candidates(i1, std::min(s.last, i1 + (i1 - i0)));
-    for (const std::uint32_t* i = near; i != near_end; ++i) {
+    const std::uint32_t* const wall_end = walk_to(wall_at, i1);
+    const std::uint32_t* const near_end = walk_to(wall_end, std::min(s.last, i1 + (i1 - i0)));
+    for (const std::uint32_t* i = wall_end; i != near_end; ++i) {
       __builtin_prefetch(wall_feature_.data() + *i * max_wall_contacts, 1);
       __builtin_prefetch(wall_history_.data() + *i * max_wall_contacts, 1);
       __builtin_prefetch(wall_history_.data() + *i * max_wall_contacts + 3, 1);
@@ -306,7 +310,8 @@ void DemSystem::vector_sweep(SweepThread& s, const PairInput& pairs, const WallI
       log_pairs(s, block, pairs.uniform, pairs.history);
     else
       accumulate_pairs(block, pairs.uniform, s.f, s.t, pairs.history);
-    add_walls(s, std::max(i0, s.deferred_end), i1, &walls);  // the zone's after the barrier
+    add_walls(s, wall_at, wall_end, &walls);
+    wall_at = wall_end;
     kick_block<half_kicks, drift>(s, i1);
     i0 = i1;
   }
@@ -371,6 +376,7 @@ void DemSystem::scalar_pairs(SweepThread& s, std::size_t i0, std::size_t i1) {
 template <int half_kicks, bool drift>
 void DemSystem::scalar_sweep(SweepThread& s) {
   constexpr std::size_t block_pebbles = 64;
+  const std::uint32_t* wall_at = wall_candidates(s.deferred_end, s.deferred_end).first;
   for (std::size_t i0 = s.first; i0 < s.last; i0 += block_pebbles) {
     const std::size_t i1 = std::min(s.last, i0 + block_pebbles);
     if (per_kind_laws_ && pebble_law_.friction_tabled)
@@ -381,7 +387,9 @@ void DemSystem::scalar_sweep(SweepThread& s) {
       scalar_pairs<true, false>(s, i0, i1);
     else
       scalar_pairs<false, false>(s, i0, i1);
-    add_walls(s, std::max(i0, s.deferred_end), i1, nullptr);  // the zone's after the barrier
+    const std::uint32_t* const wall_end = walk_to(wall_at, i1);  // the zone's after the barrier
+    add_walls(s, wall_at, wall_end, nullptr);
+    wall_at = wall_end;
     kick_block<half_kicks, drift>(s, i1);
   }
 }
@@ -426,7 +434,8 @@ template <int half_kicks, bool drift>
 void DemSystem::finish_zone(SweepThread& s, const SweepInput& in, int zone, std::size_t lo,
                             std::size_t hi) {
   add_deferred(zone, lo, hi, s.f, s.t);
-  add_walls(s, lo, hi, in.vector_kernel ? &in.walls : nullptr);
+  const auto [first, last] = wall_candidates(lo, hi);
+  add_walls(s, first, last, in.vector_kernel ? &in.walls : nullptr);
   if constexpr (half_kicks > 0) {
     const KickInput* vector = s.kick.target == SimdTarget::scalar ? nullptr : &s.kick;
     s.vmax2 = std::max(s.vmax2, kick_pebbles<half_kicks, drift>(lo, hi, vector));

@@ -297,9 +297,10 @@ class DemSystem {
   /// (`tabled`: mu of each contact from the friction table at its temperature).
   template <bool tabled, bool mixed>
   void scalar_pairs(SweepThread& s, std::size_t i0, std::size_t i1);
-  /// The wall contacts of pebbles [i0, i1): found, evaluated (`walls`: by the vector kernel,
-  /// null: by the reference contact), added.
-  void add_walls(SweepThread& s, std::size_t i0, std::size_t i1, const WallInput* walls);
+  /// The wall contacts of the wall candidates [first, last) (of wall_candidates_): found,
+  /// evaluated (`walls`: by the vector kernel, null: by the reference contact), added.
+  void add_walls(SweepThread& s, const std::uint32_t* first, const std::uint32_t* last,
+                 const WallInput* walls);
   /// Kicks the thread's pebbles up to i1 not kicked yet but the deferred ones (as kick_pebbles),
   /// in whole runs of eight pebbles but at the end of its pebbles, keeping the largest v^2.
   template <int half_kicks, bool drift>
@@ -386,6 +387,13 @@ class DemSystem {
   /// wall_candidates_ in [i0, i1).
   std::pair<const std::uint32_t*, const std::uint32_t*> wall_candidates(std::size_t i0,
                                                                         std::size_t i1) const;
+  /// The first of wall_candidates_ from `at` on that is >= i: a walk, for the sweep's blocks
+  /// (they ascend, a few candidates each; two binary searches per block cost more).
+  const std::uint32_t* walk_to(const std::uint32_t* at, std::size_t i) const {
+    const std::uint32_t* end = wall_candidates_.data() + wall_candidates_.size();
+    while (at != end && *at < i) ++at;
+    return at;
+  }
   // Per thread: its contributions to the pebbles of deferred zones, in its sweep's order, sized
   // at each split for every listed pair that can contribute (so no allocation in the sweep).
   struct ZoneLog {
