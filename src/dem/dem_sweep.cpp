@@ -116,29 +116,31 @@ void DemSystem::find_foreign_ends(int threads) {
   }
   split_ = work_split(pebble_work_, threads, thread_speeds_.next_shares(threads), &split_work_);
   foreign_end_.assign(threads, 0);
-  tail_first_.assign(threads, 0);
+  shared_end_.assign(threads, 0);
+  std::size_t reach = 0;  // the farthest partner of the threads before q
   for (int q = 0; q < threads; ++q) {
     const std::size_t first = split_[q], last = split_[q + 1];
-    std::size_t end = last, tail = last;
+    std::size_t end = last;
     // Partners are sorted and j - i <= gap: only the last `gap` pebbles can reach past `last`.
     for (std::size_t i = last - first > gap ? last - gap : first; i < last; ++i)
-      if (off[i + 1] > off[i] && nbr[off[i + 1] - 1] >= last) {
+      if (off[i + 1] > off[i] && nbr[off[i + 1] - 1] >= last)
         end = std::max<std::size_t>(end, nbr[off[i + 1] - 1] + 1);
-        tail = std::min(tail, i);
-      }
     foreign_end_[q] = end;
-    tail_first_[q] = tail;
+    // Thread q adds in place into the later threads' pebbles that no earlier thread reaches: its
+    // contributions come first in list order there, and their own thread logs its own until the
+    // barrier. Those an earlier thread reaches too it logs: then all of q's pebbles are in its
+    // deferred zone (the earlier thread's pairs reach past them).
+    shared_end_[q] = std::max(last, reach);
+    reach = std::max(reach, end);
   }
   foreign_key_ = {list_.builds(), threads, static_cast<std::int64_t>(n)};
-  // Room for every contribution a listed pair can log: both of a pair under a zone pebble, the
-  // partner's of one under a later pebble of the tail.
+  // Room for every contribution a listed pair can log: both of a pair under a zone pebble (only
+  // a zone's pairs log).
   zone_logs_.resize(threads);
   deferred_end_.resize(threads);
   for (int q = 0; q < threads; ++q) {
     const std::size_t zone_end = deferred_end_[q] = deferred_end_of(q);
-    const std::size_t tail = std::max(tail_first_[q], zone_end);
-    const std::size_t room =
-        2 * (off[zone_end] - off[split_[q]]) + (off[split_[q + 1]] - off[tail]);
+    const std::size_t room = 2 * (off[zone_end] - off[split_[q]]);
     if (zone_logs_[q].adds.size() < room) zone_logs_[q].adds.resize(room);
   }
 }
@@ -210,7 +212,7 @@ WallInput DemSystem::wall_input(const ContactLaw& wl) const {
                    simd_target()};
 }
 
-DemSystem::SweepThread DemSystem::begin_thread(int threads, bool initialised) {
+DemSystem::SweepThread DemSystem::begin_thread(int threads) {
   SweepThread s;
   s.tid = omp_get_thread_num();
   // Every pass of a step uses the same partition (contiguous blocks of the work, work_split, in
@@ -222,18 +224,13 @@ DemSystem::SweepThread DemSystem::begin_thread(int threads, bool initialised) {
   // This thread's first pebbles up to `deferred_end` are partners of earlier threads' pebbles:
   // they are complete, and may move, only once those threads are done.
   s.deferred_end = threads > 1 ? deferred_end_[s.tid] : s.first;
-  s.tail_first = threads > 1 ? tail_first_[s.tid] : s.last;
+  s.shared_end = threads > 1 ? shared_end_[s.tid] : s.last;
   if (threads > 1) s.log = zone_logs_[s.tid].adds.data();
   s.kicked = s.first;
   // A pebble with more partners than a sound bed allows (a blown-up bed): reported after the
   // sweep, found once per list for both kernels (the loops only keep within their buffers).
   s.too_many_partners = list_.max_partner_count() > max_partners;
   kick_input(s.kick);
-  if (!initialised)  // nobody else adds into this thread's pebbles in place
-    for (std::size_t i = s.first; i < s.last; ++i) {
-      s.f[i] = settings_.gravity * particles_.mass[i] + particles_.external_force[i];
-      s.t[i] = Vec3{};
-    }
   return s;
 }
 
@@ -306,7 +303,7 @@ void DemSystem::vector_sweep(SweepThread& s, const PairInput& pairs, const WallI
       __builtin_prefetch(wall_history_.data() + *i * max_wall_contacts + 3, 1);
     }
     evaluate_pair_block(block_input, i0, i1, block);
-    if (i0 < s.deferred_end || i1 > s.tail_first)
+    if (i0 < s.deferred_end)
       log_pairs(s, block, pairs.uniform, pairs.history);
     else
       accumulate_pairs(block, pairs.uniform, s.f, s.t, pairs.history);
@@ -326,7 +323,7 @@ void DemSystem::scalar_pairs(SweepThread& s, std::size_t i0, std::size_t i1) {
   const std::uint32_t* nbr = list_.partners().data();
   Vec3* hist = list_.history().data();
   Vec3 *f = s.f, *t = s.t;
-  const std::size_t last = s.last, zone_end = s.deferred_end;
+  const std::size_t last = s.last, zone_end = s.deferred_end, shared_end = s.shared_end;
   const double dt = settings_.time_step;
   ContactLaw law = pebble_law_;  // a copy: constants that no store of the loop can alias
   const double* temp = temperature_.data();  // only read when tabled
@@ -365,7 +362,7 @@ void DemSystem::scalar_pairs(SweepThread& s, std::size_t i0, std::size_t i1) {
         s.log[s.logged++] = ZoneAdd{static_cast<std::uint32_t>(i), c.force, c.torque_i};
       else
         f[i] += c.force, t[i] += c.torque_i;
-      if (j < zone_end || j >= last)
+      if (j < zone_end || (j >= last && j < shared_end))
         s.log[s.logged++] = ZoneAdd{j, -c.force, c.torque_j};
       else
         f[j] -= c.force, t[j] += c.torque_j;
@@ -395,7 +392,8 @@ void DemSystem::scalar_sweep(SweepThread& s) {
 }
 
 void DemSystem::log_pairs(SweepThread& s, const PairBlock& pairs, bool uniform, Vec3* history) {
-  // accumulate_pairs's additions, in its order, but those to deferred zones' pebbles logged.
+  // accumulate_pairs's additions, in its order, but those to deferred zones' pebbles logged, bar
+  // the later threads' that this thread adds first (SweepThread::shared_end).
   const PairBlock::Vectors& torque_j = uniform ? pairs.torque_i : pairs.torque_j;
   for (std::uint32_t q = 0; q < pairs.touching; ++q) {
     const auto i = static_cast<std::uint32_t>(pairs.owner[q]);
@@ -407,7 +405,7 @@ void DemSystem::log_pairs(SweepThread& s, const PairBlock& pairs, bool uniform, 
       s.log[s.logged++] = ZoneAdd{i, force, -ti};
     else
       s.f[i] += force, s.t[i] -= ti;
-    if (j < s.deferred_end || j >= s.last)
+    if (j < s.deferred_end || (j >= s.last && j < s.shared_end))
       s.log[s.logged++] = ZoneAdd{j, -force, -tj};
     else
       s.f[j] -= force, s.t[j] -= tj;
@@ -484,9 +482,15 @@ double DemSystem::sweep(int moved, bool initialised) {
   TeamBarrier barrier(threads);
   bool too_many_partners = false;
   double vmax2 = 0.0;
+  // Before the team: a thread adds into the first pebbles of the next one in place.
+  if (!initialised)
+    for (std::size_t i = 0; i < particles_.size(); ++i) {
+      particles_.force[i] = settings_.gravity * particles_.mass[i] + particles_.external_force[i];
+      particles_.torque[i] = Vec3{};
+    }
 #pragma omp parallel num_threads(threads) reduction(|| : too_many_partners) reduction(max : vmax2)
   {
-    SweepThread s = begin_thread(threads, initialised);
+    SweepThread s = begin_thread(threads);
     sweep_thread<half_kicks, drift>(s, in, barrier);
     vmax2 = std::max(vmax2, s.vmax2);
     too_many_partners = too_many_partners || s.too_many_partners;

@@ -231,11 +231,13 @@ class DemSystem {
     /// [first, deferred_end): its deferred zone, partners of earlier threads' pebbles, complete
     /// only after those.
     std::size_t deferred_end = 0;
-    /// [tail_first, last): its pebbles with partners of later threads.
-    std::size_t tail_first = 0;
+    /// [last, shared_end): later threads' pebbles that earlier threads' pairs reach too; it logs
+    /// its contributions to them. Beyond, up to its farthest partner, it is the first to add to a
+    /// pebble (list order) and adds in place: that pebble's thread logs its own until the barrier.
+    std::size_t shared_end = 0;
     Vec3 *f = nullptr, *t = nullptr;  ///< forces and torques of all pebbles (its own in place)
-    /// Its contributions to pebbles of deferred zones (its own and later threads'), in its order
-    /// (zone_logs_[tid]); `logged` of them so far.
+    /// Its contributions to pebbles of deferred zones (its own, and later threads' before
+    /// shared_end), in its order (zone_logs_[tid]); `logged` of them so far.
     ZoneAdd* log = nullptr;
     std::size_t logged = 0;
     Vec3 wall_sum;           ///< force of the walls on its pebbles
@@ -285,8 +287,8 @@ class DemSystem {
   PairInput pair_input(const ContactLaw& pl);
   /// What the vector wall kernel reads, with law `wl`.
   WallInput wall_input(const ContactLaw& wl) const;
-  /// The calling thread's SweepThread; sets its forces to the body forces unless `initialised`.
-  SweepThread begin_thread(int threads, bool initialised);
+  /// The calling thread's SweepThread.
+  SweepThread begin_thread(int threads);
   /// The thread's pebbles with the vector kernels, block by block, each kicked when complete.
   template <int half_kicks, bool drift>
   void vector_sweep(SweepThread& s, const PairInput& pairs, const WallInput& walls);
@@ -332,9 +334,9 @@ class DemSystem {
   int advance_displacement_bound(double vmax2);
   /// `moved` for a displacement bound `bound`: 0 when it is safely below skin / 2, else -1.
   int moved_within(double bound) const;
-  /// split_ (with the shares of thread_speeds_), foreign_end_, tail_first_, deferred_end_ and
-  /// the zone logs' sizes for the current list and `threads`: at every list build, and between
-  /// builds when ThreadSpeeds::resplit_due.
+  /// split_ (with the shares of thread_speeds_), foreign_end_, shared_end_,
+  /// deferred_end_ and the zone logs' sizes for the current list and `threads`: at every list
+  /// build, and between builds when ThreadSpeeds::resplit_due.
   void find_foreign_ends(int threads);
   /// One past the deferred zone of thread `tid` (valid foreign_end_ and split_).
   std::size_t deferred_end_of(int tid) const;
@@ -401,7 +403,7 @@ class DemSystem {
     std::size_t size = 0;  // written this sweep
   };
   std::vector<ZoneLog> zone_logs_;
-  std::vector<std::size_t> tail_first_;     // per thread: SweepThread::tail_first
+  std::vector<std::size_t> shared_end_;     // per thread: SweepThread::shared_end
   std::vector<std::size_t> deferred_end_;   // per thread: deferred_end_of, at the split
   std::vector<double> split_work_;          // per thread: its block's work (work_split's units)
   std::vector<std::uint64_t> pebble_work_;  // pebble_work of the list, for the key {builds, n}

@@ -38,7 +38,7 @@ std::int64_t DemSystem::run_team(std::int64_t steps, int& moved) {
     bool overfull = false;
     std::int64_t k = 0;
     while (true) {
-      SweepThread s = begin_thread(threads, true);
+      SweepThread s = begin_thread(threads);
       sweep_thread<2, true>(s, in, barrier);
       Slot* step = slots.data() + (k & 1) * threads;
       step[tid].vmax2 = s.vmax2;
