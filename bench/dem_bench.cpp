@@ -5,7 +5,9 @@
 //
 // The bed is bench/data/settled_30k.csv: the state LIGGGHTS reached settling the common initial
 // lattice of ../shared/peers (converted by tools/dump_to_pebbles_csv.py), so both codes time the
-// same dense bed. Counters: particle_steps_per_second, bytes_per_pebble. The `simd` argument is
+// same dense bed. Counters: particle_steps_per_second, bytes_per_pebble, list_builds_per_1000_steps
+// (0.25 on the settled 1x bed; the stacked copies above the first fall, so a taller bed moves,
+// loses contacts and rebuilds its list more often while timed: ~2.5 at 8x). The `simd` argument is
 // the dem::SimdTarget: 0 auto, 1 scalar, 2 avx512, 3 avx2, 4 sse4, 5 neon, 6 emu128 (a target this
 // CPU does not run is skipped with an error).
 //
@@ -69,9 +71,15 @@ void DenseBed(benchmark::State& state) {
     return;
   }
   dem::DemSystem sys = make_system(stack, simd);
-  sys.run(500);  // warm up: lists built, stacked copies in contact
+  // Warm up: lists built. The stacked copies start 5 mm above each other and fall: the taller
+  // beds are not at rest while timed (list_builds_per_1000_steps shows it).
+  sys.run(500);
   const std::int64_t steps_per_iteration = 200;
+  const std::int64_t builds_before = sys.neighbors().builds();
   for (auto _ : state) sys.run(steps_per_iteration);
+  state.counters["list_builds_per_1000_steps"] =
+      1000.0 * static_cast<double>(sys.neighbors().builds() - builds_before) /
+      (static_cast<double>(state.iterations()) * steps_per_iteration);
   const double particle_steps =
       static_cast<double>(state.iterations()) * steps_per_iteration * sys.particles().size();
   state.counters["particle_steps_per_second"] =
@@ -111,6 +119,8 @@ void SizeScaling(benchmark::State& state) {
     return t.count() / (static_cast<double>(steps) * sys.particles().size());
   };
   std::vector<double> cost_small, cost_large, ratio;
+  const std::int64_t builds_small = small.neighbors().builds(),
+                     builds_large = large.neighbors().builds();
   for (auto _ : state) {
     const double a = cost(small, 240), b = cost(large, 30);
     cost_small.push_back(a);
@@ -124,6 +134,12 @@ void SizeScaling(benchmark::State& state) {
   state.counters["ns_per_particle_step_30k"] = median(cost_small);
   state.counters["ns_per_particle_step_240k"] = median(cost_large);
   state.counters["cost_ratio_240k_over_30k"] = median(ratio);
+  const auto per_1000_steps = [&](const dem::DemSystem& sys, std::int64_t before, int steps) {
+    return 1000.0 * static_cast<double>(sys.neighbors().builds() - before) /
+           (static_cast<double>(state.iterations()) * steps);
+  };
+  state.counters["list_builds_per_1000_steps_30k"] = per_1000_steps(small, builds_small, 240);
+  state.counters["list_builds_per_1000_steps_240k"] = per_1000_steps(large, builds_large, 30);
 }
 
 }  // namespace
