@@ -61,6 +61,11 @@ dem::DemSystem make_system(int stack, dem::SimdTarget simd = dem::SimdTarget::au
   return dem::DemSystem(cavity, s, p);
 }
 
+// List builds per 1000 steps of `sys` since it had `before`, over `steps` steps in all.
+double builds_per_1000_steps(const dem::DemSystem& sys, std::int64_t before, double steps) {
+  return 1000.0 * static_cast<double>(sys.neighbors().builds() - before) / steps;
+}
+
 void DenseBed(benchmark::State& state) {
   const int threads = static_cast<int>(state.range(0));
   const int stack = static_cast<int>(state.range(1));
@@ -77,9 +82,8 @@ void DenseBed(benchmark::State& state) {
   const std::int64_t steps_per_iteration = 200;
   const std::int64_t builds_before = sys.neighbors().builds();
   for (auto _ : state) sys.run(steps_per_iteration);
-  state.counters["list_builds_per_1000_steps"] =
-      1000.0 * static_cast<double>(sys.neighbors().builds() - builds_before) /
-      (static_cast<double>(state.iterations()) * steps_per_iteration);
+  state.counters["list_builds_per_1000_steps"] = builds_per_1000_steps(
+      sys, builds_before, static_cast<double>(state.iterations()) * steps_per_iteration);
   const double particle_steps =
       static_cast<double>(state.iterations()) * steps_per_iteration * sys.particles().size();
   state.counters["particle_steps_per_second"] =
@@ -134,12 +138,11 @@ void SizeScaling(benchmark::State& state) {
   state.counters["ns_per_particle_step_30k"] = median(cost_small);
   state.counters["ns_per_particle_step_240k"] = median(cost_large);
   state.counters["cost_ratio_240k_over_30k"] = median(ratio);
-  const auto per_1000_steps = [&](const dem::DemSystem& sys, std::int64_t before, int steps) {
-    return 1000.0 * static_cast<double>(sys.neighbors().builds() - before) /
-           (static_cast<double>(state.iterations()) * steps);
-  };
-  state.counters["list_builds_per_1000_steps_30k"] = per_1000_steps(small, builds_small, 240);
-  state.counters["list_builds_per_1000_steps_240k"] = per_1000_steps(large, builds_large, 30);
+  const double rounds = static_cast<double>(state.iterations());
+  state.counters["list_builds_per_1000_steps_30k"] =
+      builds_per_1000_steps(small, builds_small, rounds * 240);
+  state.counters["list_builds_per_1000_steps_240k"] =
+      builds_per_1000_steps(large, builds_large, rounds * 30);
 }
 
 }  // namespace
