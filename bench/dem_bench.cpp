@@ -1,27 +1,33 @@
 // DEM throughput on the dense settled bed of SPEC section 7 (30,000 pebbles, r = 3 cm, cylinder
 // r = 0.9 m, LIGGGHTS hertz + tangential history law, dt = 1e-5 s), at 1 and 2 threads, and on
-// 2x, 4x and 8x taller beds (stacked copies) to check the cost per particle-step stays flat
-// (SizeScaling: the 1x and 8x beds in alternating bursts, for a ratio robust to a shared machine).
+// 2x, 4x and 8x taller settled beds to check the cost per particle-step stays flat (SizeScaling:
+// the 1x and 8x beds in alternating bursts, for a ratio robust to a shared machine).
 //
 // The bed is bench/data/settled_30k.csv: the state LIGGGHTS reached settling the common initial
 // lattice of ../shared/peers (converted by tools/dump_to_pebbles_csv.py), so both codes time the
-// same dense bed. Counters: particle_steps_per_second, bytes_per_pebble, list_builds_per_1000_steps
-// (0.25 on the settled 1x bed; the stacked copies above the first fall, so a taller bed moves,
-// loses contacts and rebuilds its list more often while timed: ~2.5 at 8x). The `simd` argument is
-// the dem::SimdTarget: 0 auto, 1 scalar, 2 avx512, 3 avx2, 4 sse4, 5 neon, 6 emu128 (a target this
-// CPU does not run is skipped with an error).
+// same dense bed. The taller beds are settled from it once, by doubling (settled_bed below: ~15
+// minutes on 2 cores the first time, kept in build/bench/cache). Counters:
+// particle_steps_per_second, bytes_per_pebble, contacts_per_pebble (2.50 at 1x, 2.58 at 8x: a
+// taller bed has fewer pebbles at its free surface), list_builds_per_1000_steps (0.25 at 1x, ~0 at
+// 8x: at rest while timed). The `simd` argument is the dem::SimdTarget: 0 auto, 1 scalar, 2 avx512,
+// 3 avx2, 4 sse4, 5 neon, 6 emu128 (a target this CPU does not run is skipped with an error).
 //
 //   build/bench/dem_bench                       # all
 //   build/bench/dem_bench --benchmark_filter='DenseBed/threads:1/'
 //   build/bench/dem_bench --benchmark_filter='DenseBed/threads:1/stack:1/simd:3'   # AVX2
 //   build/bench/dem_bench --benchmark_filter='SizeScaling/threads:1/simd:3'   # AVX2, 30k->240k
 #include <benchmark/benchmark.h>
+#include <fmt/core.h>
 #include <omp.h>
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
+#include <map>
+#include <string>
 #include <vector>
 
+#include "core/error.hpp"
 #include "core/openmp_wait.hpp"
 #include "dem/dem_system.hpp"
 #include "io/pebble_writers.hpp"
@@ -30,19 +36,16 @@ using namespace pebsim;
 
 namespace {
 
-const dem::ParticleSet& settled_bed() {
-  static const dem::ParticleSet bed =
-      io::read_pebbles_csv(std::string(PEBSIM_SOURCE_DIR) + "/bench/data/settled_30k.csv", 1857.0);
-  return bed;
+dem::ParticleSet read_bed(const std::string& path) {
+  return io::read_pebbles_csv(path, 1857.0);
 }
 
-dem::DemSystem make_system(int stack, dem::SimdTarget simd = dem::SimdTarget::automatic) {
-  const dem::ParticleSet& one = settled_bed();
+// The benchmark's cavity (the cylinder r = 0.9 m, 0.5 m above the bed's top) and contact law.
+dem::DemSystem make_system(const dem::ParticleSet& p,
+                           dem::SimdTarget simd = dem::SimdTarget::automatic) {
   double top = 0.0;
-  for (std::size_t i = 0; i < one.size(); ++i)
-    top = std::max(top, one.position[i].z + one.radius[i]);
-  const double lift = top + 0.005;
-  geometry::Cavity cavity(geometry::WallProfile({{0.9, 0.0}, {0.9, stack * lift + 0.5}}),
+  for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.position[i].z + p.radius[i]);
+  geometry::Cavity cavity(geometry::WallProfile({{0.9, 0.0}, {0.9, top + 0.5}}),
                           geometry::HorizontalPlane{0.0, true}, std::nullopt,
                           geometry::ActiveCore{});
   dem::DemSettings s;
@@ -53,17 +56,93 @@ dem::DemSystem make_system(int stack, dem::SimdTarget simd = dem::SimdTarget::au
   s.time_step = 1e-5;
   s.skin = 0.006;
   s.simd = simd;
-  dem::ParticleSet p;
-  for (int k = 0; k < stack; ++k)
-    for (std::size_t i = 0; i < one.size(); ++i)
-      p.add(one.id[i] + k * static_cast<std::int64_t>(one.size()),
-            one.position[i] + Vec3{0, 0, k * lift}, one.radius[i], 1857.0, one.velocity[i]);
   return dem::DemSystem(cavity, s, p);
 }
 
 // List builds per 1000 steps of `sys` since it had `before`, over `steps` steps in all.
 double builds_per_1000_steps(const dem::DemSystem& sys, std::int64_t before, double steps) {
   return 1000.0 * static_cast<double>(sys.neighbors().builds() - before) / steps;
+}
+
+// Two copies of `bed`, the second 5 mm above the first's highest pebble.
+dem::ParticleSet doubled(const dem::ParticleSet& bed) {
+  double top = 0.0;
+  for (std::size_t i = 0; i < bed.size(); ++i)
+    top = std::max(top, bed.position[i].z + bed.radius[i]);
+  dem::ParticleSet p;
+  for (int k = 0; k < 2; ++k)
+    for (std::size_t i = 0; i < bed.size(); ++i)
+      p.add(bed.id[i] + k * static_cast<std::int64_t>(bed.size()),
+            bed.position[i] + Vec3{0, 0, k * (top + 0.005)}, bed.radius[i], 1857.0,
+            bed.velocity[i]);
+  return p;
+}
+
+// `bed` with a copy of itself on top, the copy let fall onto it and settled under a drag towards
+// rest (K = m / 0.1 s: at most 1 m/s while falling) until the kinetic energy is below 1e-8 J per
+// pebble (the 1x bed's own is 1e-7-5e-7 J: its surface pebbles rattle); then the drag is taken
+// away and it runs 2,000 steps more. The copy sinks ~10 cm (its flat bottom layer nests into the
+// rough top below): ~0.9 s simulated. Progress on stderr.
+dem::ParticleSet settle_doubled(const dem::ParticleSet& bed) {
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(omp_get_num_procs());  // every core for it, whatever the benchmark times
+  dem::DemSystem sys = make_system(doubled(bed));
+  const dem::ParticleSet& p = sys.particles();
+  std::vector<double> drag(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) drag[i] = p.mass[i] / 0.1;
+  sys.set_drag(drag, std::vector<Vec3>(p.size()));
+  const auto start = std::chrono::steady_clock::now();
+  for (;;) {
+    const std::int64_t builds = sys.neighbors().builds();
+    sys.run(2000);
+    double vmax = 0.0;
+    for (const Vec3& v : p.velocity) vmax = std::max(vmax, norm(v));
+    const double kinetic = sys.energy().translational / static_cast<double>(p.size());
+    const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
+    fmt::print(stderr,
+               "  t = {:.2f} s: {:.1e} J per pebble, fastest {:.1e} m/s, {:.2f} contacts per "
+               "pebble, {:.1f} list builds per 1000 steps ({:.0f} s)\n",
+               sys.time(), kinetic, vmax,
+               static_cast<double>(sys.contact_stats().pair_contacts) / p.size(),
+               builds_per_1000_steps(sys, builds, 2000), wall.count());
+    if (kinetic < 1e-8) break;
+    if (sys.time() > 10.0)
+      throw Error(fmt::format("the {}-pebble bench bed did not settle in 10 s", p.size()));
+  }
+  sys.set_drag(std::vector<double>(p.size(), 0.0), std::vector<Vec3>(p.size()));
+  sys.run(2000);
+  omp_set_num_threads(threads);
+  return p;
+}
+
+// The settled bed `stack` times as tall (1, 2, 4 or 8): the 1x bed is bench/data/settled_30k.csv,
+// a taller one the half as tall bed doubled by settle_doubled. Settling the 2x, 4x and 8x beds
+// takes ~15 minutes on 2 cores (2025), so each is kept in the build tree
+// (PEBSIM_BENCH_CACHE_DIR/settled_<n>k.csv) and read from there by later runs: delete them to
+// settle again (e.g. after a change of the contact law or of the 1x bed).
+const dem::ParticleSet& settled_bed(int stack) {
+  static std::map<int, dem::ParticleSet> beds;
+  if (const auto found = beds.find(stack); found != beds.end()) return found->second;
+  const std::string path = fmt::format("{}/settled_{}k.csv", PEBSIM_BENCH_CACHE_DIR, 30 * stack);
+  dem::ParticleSet bed;
+  if (stack == 1) {
+    bed = read_bed(std::string(PEBSIM_SOURCE_DIR) + "/bench/data/settled_30k.csv");
+  } else if (std::filesystem::exists(path)) {
+    bed = read_bed(path);
+  } else {
+    const dem::ParticleSet& half = settled_bed(stack / 2);
+    fmt::print(stderr, "settling the {}x bed ({} pebbles) once, kept in {}\n", stack,
+               2 * half.size(), path);
+    bed = settle_doubled(half);
+    std::filesystem::create_directories(PEBSIM_BENCH_CACHE_DIR);
+    io::write_pebbles_csv(path + ".part", bed, {});
+    std::filesystem::rename(path + ".part", path);
+  }
+  return beds.emplace(stack, std::move(bed)).first->second;
+}
+
+dem::DemSystem make_system(int stack, dem::SimdTarget simd = dem::SimdTarget::automatic) {
+  return make_system(settled_bed(stack), simd);
 }
 
 void DenseBed(benchmark::State& state) {
@@ -76,8 +155,7 @@ void DenseBed(benchmark::State& state) {
     return;
   }
   dem::DemSystem sys = make_system(stack, simd);
-  // Warm up: lists built. The stacked copies start 5 mm above each other and fall: the taller
-  // beds are not at rest while timed (list_builds_per_1000_steps shows it).
+  // Warm up: lists built.
   sys.run(500);
   const std::int64_t steps_per_iteration = 200;
   const std::int64_t builds_before = sys.neighbors().builds();
@@ -143,6 +221,14 @@ void SizeScaling(benchmark::State& state) {
       builds_per_1000_steps(small, builds_small, rounds * 240);
   state.counters["list_builds_per_1000_steps_240k"] =
       builds_per_1000_steps(large, builds_large, rounds * 30);
+  // The taller bed has more touching pairs per pebble (fewer at its free surface): the ratio per
+  // touching pair takes that part of the work out.
+  const auto contacts = [](const dem::DemSystem& sys) {
+    return static_cast<double>(sys.contact_stats().pair_contacts) / sys.particles().size();
+  };
+  state.counters["contacts_per_pebble_30k"] = contacts(small);
+  state.counters["contacts_per_pebble_240k"] = contacts(large);
+  state.counters["cost_ratio_per_contact"] = median(ratio) * contacts(small) / contacts(large);
 }
 
 }  // namespace
