@@ -5,12 +5,13 @@
 //
 // The bed is bench/data/settled_30k.csv: the state LIGGGHTS reached settling the common initial
 // lattice of ../shared/peers (converted by tools/dump_to_pebbles_csv.py), so both codes time the
-// same dense bed. The taller beds are settled from it once, by doubling (settled_bed below: ~15
+// same dense bed. The taller beds are settled from it once, by doubling (settled_state below: ~20
 // minutes on 2 cores the first time, kept in build/bench/cache). Counters:
-// particle_steps_per_second, bytes_per_pebble, contacts_per_pebble (2.50 at 1x, 2.58 at 8x: a
-// taller bed has fewer pebbles at its free surface), list_builds_per_1000_steps (0.25 at 1x, ~0 at
-// 8x: at rest while timed). The `simd` argument is the dem::SimdTarget: 0 auto, 1 scalar, 2 avx512,
-// 3 avx2, 4 sse4, 5 neon, 6 emu128 (a target this CPU does not run is skipped with an error).
+// particle_steps_per_second, bytes_per_pebble, contacts_per_pebble (2.50 at 1x, 2.60 at 8x: a
+// taller bed has fewer pebbles at its free surface), list_builds_per_1000_steps (0.25-0.6 at 1x,
+// 0-2.2 at 8x, i.e. at most one build in a SizeScaling run: at rest while timed). The `simd`
+// argument is the dem::SimdTarget: 0 auto, 1 scalar, 2 avx512, 3 avx2, 4 sse4, 5 neon, 6 emu128
+// (a target this CPU does not run is skipped with an error).
 //
 //   build/bench/dem_bench                       # all
 //   build/bench/dem_bench --benchmark_filter='DenseBed/threads:1/'
@@ -23,7 +24,10 @@
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <map>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -36,16 +40,26 @@ using namespace pebsim;
 
 namespace {
 
-dem::ParticleSet read_bed(const std::string& path) {
-  return io::read_pebbles_csv(path, 1857.0);
+// The 1x bed, as LIGGGHTS has it (without tangential histories).
+const dem::ParticleSet& first_bed() {
+  static const dem::ParticleSet bed =
+      io::read_pebbles_csv(std::string(PEBSIM_SOURCE_DIR) + "/bench/data/settled_30k.csv", 1857.0);
+  return bed;
 }
 
-// The benchmark's cavity (the cylinder r = 0.9 m, 0.5 m above the bed's top) and contact law.
-dem::DemSystem make_system(const dem::ParticleSet& p,
-                           dem::SimdTarget simd = dem::SimdTarget::automatic) {
+double bed_top(const dem::ParticleSet& p) {
   double top = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) top = std::max(top, p.position[i].z + p.radius[i]);
-  geometry::Cavity cavity(geometry::WallProfile({{0.9, 0.0}, {0.9, top + 0.5}}),
+  return top;
+}
+
+// The benchmark's cavity for the `stack` times taller bed: the cylinder r = 0.9 m, 0.5 m higher
+// than `stack` copies of the 1x bed 5 mm apart (the settled taller beds are lower), and its
+// contact law.
+dem::DemSystem make_system(int stack, const dem::ParticleSet& p,
+                           dem::SimdTarget simd = dem::SimdTarget::automatic) {
+  const double height = stack * (bed_top(first_bed()) + 0.005) + 0.5;
+  geometry::Cavity cavity(geometry::WallProfile({{0.9, 0.0}, {0.9, height}}),
                           geometry::HorizontalPlane{0.0, true}, std::nullopt,
                           geometry::ActiveCore{});
   dem::DemSettings s;
@@ -66,27 +80,24 @@ double builds_per_1000_steps(const dem::DemSystem& sys, std::int64_t before, dou
 
 // Two copies of `bed`, the second 5 mm above the first's highest pebble.
 dem::ParticleSet doubled(const dem::ParticleSet& bed) {
-  double top = 0.0;
-  for (std::size_t i = 0; i < bed.size(); ++i)
-    top = std::max(top, bed.position[i].z + bed.radius[i]);
+  const double lift = bed_top(bed) + 0.005;
   dem::ParticleSet p;
   for (int k = 0; k < 2; ++k)
     for (std::size_t i = 0; i < bed.size(); ++i)
       p.add(bed.id[i] + k * static_cast<std::int64_t>(bed.size()),
-            bed.position[i] + Vec3{0, 0, k * (top + 0.005)}, bed.radius[i], 1857.0,
-            bed.velocity[i]);
+            bed.position[i] + Vec3{0, 0, k * lift}, bed.radius[i], 1857.0, bed.velocity[i]);
   return p;
 }
 
-// `bed` with a copy of itself on top, the copy let fall onto it and settled under a drag towards
-// rest (K = m / 0.1 s: at most 1 m/s while falling) until the kinetic energy is below 1e-8 J per
-// pebble (the 1x bed's own is 1e-7-5e-7 J: its surface pebbles rattle); then the drag is taken
-// away and it runs 2,000 steps more. The copy sinks ~10 cm (its flat bottom layer nests into the
-// rough top below): ~0.9 s simulated. Progress on stderr.
-dem::ParticleSet settle_doubled(const dem::ParticleSet& bed) {
-  const int threads = omp_get_max_threads();
-  omp_set_num_threads(omp_get_num_procs());  // every core for it, whatever the benchmark times
-  dem::DemSystem sys = make_system(doubled(bed));
+// The `stack` times taller bed (2, 4, 8) from the half as tall `half`: a copy of it on top, let
+// fall onto it and settled under a drag towards rest (K = m / 0.1 s: at most 1 m/s while
+// falling) until the kinetic energy is below 1e-8 J per pebble (the 1x bed's own is 1e-7-5e-7 J:
+// its surface pebbles rattle). The copy sinks ~10 cm (its flat bottom layer nests into the rough
+// top below): ~0.9 s simulated. Progress on stderr. Returns the pebbles without their contacts'
+// histories: it came to rest sliding, so many of its springs are at the Coulomb limit, which
+// makes a step ~10 % dearer than in a bed whose springs built up from zero, as the 1x bed's did.
+dem::ParticleSet settle_doubled(int stack, const dem::ParticleSet& half) {
+  dem::DemSystem sys = make_system(stack, doubled(half));
   const dem::ParticleSet& p = sys.particles();
   std::vector<double> drag(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) drag[i] = p.mass[i] / 0.1;
@@ -109,40 +120,70 @@ dem::ParticleSet settle_doubled(const dem::ParticleSet& bed) {
     if (sys.time() > 10.0)
       throw Error(fmt::format("the {}-pebble bench bed did not settle in 10 s", p.size()));
   }
-  sys.set_drag(std::vector<double>(p.size(), 0.0), std::vector<Vec3>(p.size()));
-  sys.run(2000);
-  omp_set_num_threads(threads);
   return p;
 }
 
-// The settled bed `stack` times as tall (1, 2, 4 or 8): the 1x bed is bench/data/settled_30k.csv,
-// a taller one the half as tall bed doubled by settle_doubled. Settling the 2x, 4x and 8x beds
-// takes ~15 minutes on 2 cores (2025), so each is kept in the build tree
-// (PEBSIM_BENCH_CACHE_DIR/settled_<n>k.csv) and read from there by later runs: delete them to
-// settle again (e.g. after a change of the contact law or of the 1x bed).
-const dem::ParticleSet& settled_bed(int stack) {
-  static std::map<int, dem::ParticleSet> beds;
-  if (const auto found = beds.find(stack); found != beds.end()) return found->second;
-  const std::string path = fmt::format("{}/settled_{}k.csv", PEBSIM_BENCH_CACHE_DIR, 30 * stack);
-  dem::ParticleSet bed;
-  if (stack == 1) {
-    bed = read_bed(std::string(PEBSIM_SOURCE_DIR) + "/bench/data/settled_30k.csv");
-  } else if (std::filesystem::exists(path)) {
-    bed = read_bed(path);
-  } else {
-    const dem::ParticleSet& half = settled_bed(stack / 2);
-    fmt::print(stderr, "settling the {}x bed ({} pebbles) once, kept in {}\n", stack,
-               2 * half.size(), path);
-    bed = settle_doubled(half);
-    std::filesystem::create_directories(PEBSIM_BENCH_CACHE_DIR);
-    io::write_pebbles_csv(path + ".part", bed, {});
-    std::filesystem::rename(path + ".part", path);
-  }
-  return beds.emplace(stack, std::move(bed)).first->second;
+dem::DemSystem restore(int stack, dem::SimdTarget simd = dem::SimdTarget::automatic);
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
 }
 
-dem::DemSystem make_system(int stack, dem::SimdTarget simd = dem::SimdTarget::automatic) {
-  return make_system(settled_bed(stack), simd);
+// The checkpoint (DemSystem::write_state, with the contact histories) of the settled bed `stack`
+// times as tall (1, 2, 4 or 8), prepared alike for every size: the pebbles without their contact
+// histories (the 1x bed bench/data/settled_30k.csv, a taller one the half as tall doubled by
+// settle_doubled), then 20,000 steps, in which the springs build up from zero and the bed comes
+// to rest again (a taller bed slides more in them: the 240,000-pebble bed's steps cost ~10 % more
+// in its first 10,000 steps, the 30,000-pebble bed's do not change). Settling the 2x, 4x and 8x
+// beds takes ~20 minutes on 2 cores (2025), so each checkpoint is kept in the build tree
+// (PEBSIM_BENCH_CACHE_DIR/settled_<n>k.state) and read from there by later runs: delete them to
+// settle again (after a change of the contact law or of the checkpoint format).
+std::string state_path(int stack) {
+  return fmt::format("{}/settled_{}k.state", PEBSIM_BENCH_CACHE_DIR, 30 * stack);
+}
+
+const std::string& settled_state(int stack) {
+  static std::map<int, std::string> states;
+  if (const auto found = states.find(stack); found != states.end()) return found->second;
+  const std::string path = state_path(stack);
+  std::string bytes;
+  if (std::filesystem::exists(path)) {
+    bytes = read_file(path);
+  } else {
+    dem::ParticleSet half;
+    if (stack > 1) half = restore(stack / 2).particles();
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(omp_get_num_procs());  // every core for it, whatever the benchmark times
+    fmt::print(stderr, "settling the {}x bed ({} pebbles) once, kept in {}\n", stack, 30000 * stack,
+               path);
+    dem::DemSystem sys = make_system(stack, stack == 1 ? first_bed() : settle_doubled(stack, half));
+    sys.run(20000);
+    omp_set_num_threads(threads);
+    std::ostringstream os;
+    sys.write_state(os);
+    bytes = os.str();
+    std::filesystem::create_directories(PEBSIM_BENCH_CACHE_DIR);
+    std::ofstream out(path + ".part", std::ios::binary);
+    out << bytes;
+    out.close();
+    if (!out) throw Error(fmt::format("cannot write {}.part (disk full?)", path));
+    std::filesystem::rename(path + ".part", path);
+  }
+  return states.emplace(stack, std::move(bytes)).first->second;
+}
+
+// The settled bed `stack` times as tall, friction mobilised (settled_state).
+dem::DemSystem restore(int stack, dem::SimdTarget simd) {
+  dem::DemSystem sys = make_system(stack, {}, simd);
+  std::istringstream is(settled_state(stack));
+  try {
+    sys.read_state(is);
+  } catch (const std::exception& e) {
+    throw Error(
+        fmt::format("{}: {} (delete it to settle the bed again)", state_path(stack), e.what()));
+  }
+  return sys;
 }
 
 void DenseBed(benchmark::State& state) {
@@ -154,7 +195,8 @@ void DenseBed(benchmark::State& state) {
     state.SkipWithError("this CPU does not run that SIMD target");
     return;
   }
-  dem::DemSystem sys = make_system(stack, simd);
+  // The 1x bed as LIGGGHTS times it; the taller ones settled, friction mobilised.
+  dem::DemSystem sys = stack == 1 ? make_system(1, first_bed(), simd) : restore(stack, simd);
   // Warm up: lists built.
   sys.run(500);
   const std::int64_t steps_per_iteration = 200;
@@ -191,7 +233,7 @@ void SizeScaling(benchmark::State& state) {
     state.SkipWithError("this CPU does not run that SIMD target");
     return;
   }
-  dem::DemSystem small = make_system(1, simd), large = make_system(8, simd);
+  dem::DemSystem small = restore(1, simd), large = restore(8, simd);
   small.run(500);
   large.run(500);
   auto cost = [](dem::DemSystem& sys, int steps) {
