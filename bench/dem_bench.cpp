@@ -78,6 +78,11 @@ double builds_per_1000_steps(const dem::DemSystem& sys, std::int64_t before, dou
   return 1000.0 * static_cast<double>(sys.neighbors().builds() - before) / steps;
 }
 
+// Touching pebble-pebble pairs per pebble now.
+double contacts_per_pebble(const dem::DemSystem& sys) {
+  return static_cast<double>(sys.contact_stats().pair_contacts) / sys.particles().size();
+}
+
 // Two copies of `bed`, the second 5 mm above the first's highest pebble.
 dem::ParticleSet doubled(const dem::ParticleSet& bed) {
   const double lift = bed_top(bed) + 0.005;
@@ -113,8 +118,7 @@ dem::ParticleSet settle_doubled(int stack, const dem::ParticleSet& half) {
     fmt::print(stderr,
                "  t = {:.2f} s: {:.1e} J per pebble, fastest {:.1e} m/s, {:.2f} contacts per "
                "pebble, {:.1f} list builds per 1000 steps ({:.0f} s)\n",
-               sys.time(), kinetic, vmax,
-               static_cast<double>(sys.contact_stats().pair_contacts) / p.size(),
+               sys.time(), kinetic, vmax, contacts_per_pebble(sys),
                builds_per_1000_steps(sys, builds, 2000), wall.count());
     if (kinetic < 1e-8) break;
     if (sys.time() > 10.0)
@@ -209,8 +213,7 @@ void DenseBed(benchmark::State& state) {
   state.counters["particle_steps_per_second"] =
       benchmark::Counter(particle_steps, benchmark::Counter::kIsRate);
   const dem::ContactStats stats = sys.contact_stats();
-  state.counters["contacts_per_pebble"] =
-      static_cast<double>(stats.pair_contacts) / sys.particles().size();
+  state.counters["contacts_per_pebble"] = contacts_per_pebble(sys);
   state.counters["wall_contacts_per_pebble"] =
       static_cast<double>(stats.wall_contacts) / sys.particles().size();
   state.counters["vector_kernel"] = sys.uses_vector_kernel() ? 1 : 0;
@@ -265,12 +268,11 @@ void SizeScaling(benchmark::State& state) {
       builds_per_1000_steps(large, builds_large, rounds * 30);
   // The taller bed has more touching pairs per pebble (fewer at its free surface): the ratio per
   // touching pair takes that part of the work out.
-  const auto contacts = [](const dem::DemSystem& sys) {
-    return static_cast<double>(sys.contact_stats().pair_contacts) / sys.particles().size();
-  };
-  state.counters["contacts_per_pebble_30k"] = contacts(small);
-  state.counters["contacts_per_pebble_240k"] = contacts(large);
-  state.counters["cost_ratio_per_contact"] = median(ratio) * contacts(small) / contacts(large);
+  const double contacts_small = contacts_per_pebble(small),
+               contacts_large = contacts_per_pebble(large);
+  state.counters["contacts_per_pebble_30k"] = contacts_small;
+  state.counters["contacts_per_pebble_240k"] = contacts_large;
+  state.counters["cost_ratio_per_contact"] = median(ratio) * contacts_small / contacts_large;
 }
 
 }  // namespace
